@@ -6,12 +6,14 @@
 #include <cstring>
 #include <vector>
 
+#include "rgbdgmm/backends/scalar.hpp"
 #include "rgbdgmm/kernel/mixture.h"
 #include "rgbdgmm/params.hpp"
 
 namespace {
 
-// One pixel's mixture (plane = 1), M modes of C channels.
+// One pixel's mixture (plane = 1), M modes of C channels, updated through
+// the scalar backend's entry for a run of pixels shorter than a lane batch.
 struct Pixel {
     int M, C;
     std::vector<float> weight, variance, mean;
@@ -25,7 +27,28 @@ struct Pixel {
     }
     int update(std::vector<float> x, const rgbdgmm_mixture_params& p, float* margin)
     {
-        return rgbdgmm_mixture_update(weight.data(), variance.data(), mean.data(), &modes, 0, 1, M, C, x.data(), p, margin);
+        rgbdgmm::MixtureState s(M, C, 1, 1);
+        s.weight = weight;
+        s.variance = variance;
+        s.mean = mean;
+        s.modes_used[0] = modes;
+        rgbdgmm::scalar::LaneBatch b{};
+        for (int c = 0; c < C; ++c) b.x[c][0] = x[c];
+        b.update[0] = -1;
+        if (M == 3 && C == 1)
+            rgbdgmm::scalar::update_lanes<3, 1>(s, 0, 1, p, b);
+        else if (M == 5 && C == 1)
+            rgbdgmm::scalar::update_lanes<5, 1>(s, 0, 1, p, b);
+        else if (M == 5 && C == 3)
+            rgbdgmm::scalar::update_lanes<5, 3>(s, 0, 1, p, b);
+        else
+            FAIL("no instantiation for M = " << M << ", C = " << C);
+        weight = s.weight;
+        variance = s.variance;
+        mean = s.mean;
+        modes = s.modes_used[0];
+        *margin = b.margin[0];
+        return b.label[0];
     }
 };
 

@@ -59,9 +59,10 @@ __kernel void rgbdgmm_colour_stage(__global float* weight, __global float* varia
     (void)depth;
     (void)augmented_scale;
 #endif
+    int label;
     float m;
-    const int label = rgbdgmm_mixture_update(weight, variance, mean, modes_used, pixel, plane, RGBDGMM_MODES,
-                                             RGBDGMM_COLOUR_CHANNELS, obs, p, &m);
+    rgbdgmm_mixture_update(weight, variance, mean, modes_used, pixel, plane, RGBDGMM_MODES, RGBDGMM_COLOUR_CHANNELS,
+                           obs, 1, p, &label, &m);
     mask[pixel] = (uchar)label;
     margin[pixel] = m;
 }
@@ -78,7 +79,7 @@ __kernel void rgbdgmm_depth_stage(__global float* weight, __global float* varian
     int label = RGBDGMM_LABEL_BACKGROUND;
     float m = RGBDGMM_MARGIN_NO_READING;
     if (rgbdgmm_load_depth(depth, pixel, &mm))
-        label = rgbdgmm_mixture_update(weight, variance, mean, modes_used, pixel, plane, RGBDGMM_MODES, 1, &mm, p, &m);
+        rgbdgmm_mixture_update(weight, variance, mean, modes_used, pixel, plane, RGBDGMM_MODES, 1, &mm, 1, p, &label, &m);
     mask[pixel] = (uchar)label;
     margin[pixel] = m;
 }

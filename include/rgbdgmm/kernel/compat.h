@@ -26,6 +26,7 @@ typedef ushort rgbdgmm_u16;
 #else
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #define RGBDGMM_GLOBAL
 #define RGBDGMM_INLINE static inline
 #define RGBDGMM_SQRT(x) std::sqrt(x)
@@ -45,6 +46,112 @@ typedef std::uint16_t rgbdgmm_u16;
 #else
 #define RGBDGMM_HOT
 #endif
+
+/* Lanes: the mixture update (mixture.h) runs RGBDGMM_LANES neighbouring
+ * pixels side by side, one per lane of a lane vector:
+ *   rgbdgmm_vf  RGBDGMM_LANES floats      rgbdgmm_vi  RGBDGMM_LANES ints
+ * In OpenCL C a work-item is one pixel, so a lane vector is a plain float or
+ * int. On the host it is a GCC/Clang vector (vector_size), which the compiler
+ * maps onto the target's SIMD registers: 4 lanes for SSE2, 8 with AVX, 16
+ * with AVX-512F, unless RGBDGMM_LANES is defined beforehand (to 1, 2, 4, 8
+ * or 16). Every lane does its own pixel's arithmetic, operation for
+ * operation, so the lane count never changes a result: results and states
+ * are the same bytes whatever the width (OpenCL's 1 included, which the
+ * cross-check tests compare with the host's).
+ *
+ * The common subset of the two dialects that kernel/ code keeps to:
+ *   - + - * / and comparisons on lane vectors, and a lane vector with a
+ *     scalar; comparisons give a mask (nonzero where true: 1 in OpenCL C's
+ *     scalars, -1 in vectors), combined with & and |, negated with == 0,
+ *     and never used as a number;
+ *   - mask ? a : b, lane by lane, with a and b lane vectors (splat a
+ *     constant with rgbdgmm_splatf / rgbdgmm_splati);
+ *   - rgbdgmm_any(mask): whether some lane is set, the only way lanes may
+ *     steer control flow (all lanes then take the same branch);
+ *   - memory through rgbdgmm_vload / rgbdgmm_vstore / rgbdgmm_vstore_masked
+ *     and the u8 forms, RGBDGMM_LANES neighbouring values at a time. */
+#ifdef __OPENCL_C_VERSION__
+#define RGBDGMM_LANES 1
+typedef float rgbdgmm_vf;
+typedef int rgbdgmm_vi;
+#define rgbdgmm_splatf(s) ((float)(s))
+#define rgbdgmm_splati(s) ((int)(s))
+#define rgbdgmm_any(mask) ((mask) != 0)
+#define rgbdgmm_vload(p) (*(p))
+#define rgbdgmm_vstore(p, v) (*(p) = (v))
+#define rgbdgmm_vstore_masked(p, mask, v) \
+    do {                                   \
+        if (mask) *(p) = (v);              \
+    } while (0)
+#define rgbdgmm_vload_u8(p) ((int)*(p))
+#define rgbdgmm_vstore_u8_masked(p, mask, v) \
+    do {                                      \
+        if (mask) *(p) = (uchar)(v);          \
+    } while (0)
+#else
+#ifndef RGBDGMM_LANES
+#if defined(__AVX512F__)
+#define RGBDGMM_LANES 16
+#elif defined(__AVX__)
+#define RGBDGMM_LANES 8
+#else
+#define RGBDGMM_LANES 4
+#endif
+#endif
+#if RGBDGMM_LANES != 1 && RGBDGMM_LANES != 2 && RGBDGMM_LANES != 4 && RGBDGMM_LANES != 8 && RGBDGMM_LANES != 16
+#error "rgbdgmm: RGBDGMM_LANES must be 1, 2, 4, 8 or 16"
+#endif
+#if !defined(__GNUC__) && !defined(__clang__)
+#error "rgbdgmm: the host kernels need GCC or Clang vector extensions (vector_size)"
+#endif
+typedef float rgbdgmm_vf __attribute__((vector_size(4 * RGBDGMM_LANES)));
+typedef int rgbdgmm_vi __attribute__((vector_size(4 * RGBDGMM_LANES)));
+typedef std::uint8_t rgbdgmm_vu8 __attribute__((vector_size(RGBDGMM_LANES)));
+#define rgbdgmm_splatf(s) (rgbdgmm_vf{} + (float)(s))
+#define rgbdgmm_splati(s) (rgbdgmm_vi{} + (int)(s))
+/* Whether some lane of the mask is set: its bytes, ORed a word at a time
+ * (a handful of instructions, where a loop over lanes would cost one
+ * extraction each). */
+RGBDGMM_INLINE RGBDGMM_HOT int rgbdgmm_any(rgbdgmm_vi mask)
+{
+#if RGBDGMM_LANES == 1
+    return mask[0] != 0;
+#else
+    std::uint64_t word[RGBDGMM_LANES / 2];
+    std::memcpy(word, &mask, sizeof mask);
+    std::uint64_t any = 0;
+    for (int k = 0; k < RGBDGMM_LANES / 2; ++k) any |= word[k];
+    return any != 0;
+#endif
+}
+RGBDGMM_INLINE RGBDGMM_HOT rgbdgmm_vf rgbdgmm_vload(const float* p)
+{
+    rgbdgmm_vf v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_vstore(float* p, rgbdgmm_vf v) { std::memcpy(p, &v, sizeof v); }
+/* Stores the lanes whose mask is set; the others keep the bytes they hold. */
+RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_vstore_masked(float* p, rgbdgmm_vi mask, rgbdgmm_vf v)
+{
+    rgbdgmm_vstore(p, mask ? v : rgbdgmm_vload(p));
+}
+RGBDGMM_INLINE RGBDGMM_HOT rgbdgmm_vi rgbdgmm_vload_u8(const std::uint8_t* p)
+{
+    rgbdgmm_vu8 v;
+    std::memcpy(&v, p, sizeof v);
+    return __builtin_convertvector(v, rgbdgmm_vi);
+}
+/* Stores the low byte of the masked lanes. */
+RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_vstore_u8_masked(std::uint8_t* p, rgbdgmm_vi mask, rgbdgmm_vi v)
+{
+    const rgbdgmm_vu8 out = __builtin_convertvector(mask ? v : rgbdgmm_vload_u8(p), rgbdgmm_vu8);
+    std::memcpy(p, &out, sizeof out);
+}
+#endif
+
+RGBDGMM_INLINE RGBDGMM_HOT rgbdgmm_vf rgbdgmm_vminf(rgbdgmm_vf a, rgbdgmm_vf b) { return b < a ? b : a; }
+RGBDGMM_INLINE RGBDGMM_HOT rgbdgmm_vf rgbdgmm_vmaxf(rgbdgmm_vf a, rgbdgmm_vf b) { return a < b ? b : a; }
 
 /* Largest finite float: the "no evidence" value of a margin. */
 #define RGBDGMM_FLT_MAX 3.402823466e+38f

@@ -36,231 +36,258 @@
 /* The sensor's own variance at this mean: (noise_coeff * mean^2)^2 for depth,
  * whose noise grows with the square of the distance; 0 for colour. No mode's
  * variance is allowed below it. */
-RGBDGMM_INLINE float rgbdgmm_noise_variance(float mean, rgbdgmm_mixture_params p)
+RGBDGMM_INLINE RGBDGMM_HOT rgbdgmm_vf rgbdgmm_noise_variance(rgbdgmm_vf mean, rgbdgmm_mixture_params p)
 {
-    float sigma = p.noise_coeff * mean * mean;
+    rgbdgmm_vf sigma = p.noise_coeff * mean * mean;
     return sigma * sigma;
 }
 
-/* Swap modes i and j of a pixel's private copy. */
-RGBDGMM_INLINE void rgbdgmm_swap_modes(float* w, float* var, float* mu, int channels, int i, int j)
+/* In the lanes of `swap`, exchange modes i and i-1 of the private copy. */
+RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_swap_down(rgbdgmm_vf* w, rgbdgmm_vf* var, rgbdgmm_vf* mu, int channels, int i,
+                                                  rgbdgmm_vi swap)
 {
-    float t = w[i]; w[i] = w[j]; w[j] = t;
-    t = var[i]; var[i] = var[j]; var[j] = t;
+    rgbdgmm_vf a = w[i];
+    rgbdgmm_vf b = w[i - 1];
+    w[i] = swap ? b : a;
+    w[i - 1] = swap ? a : b;
+    a = var[i];
+    b = var[i - 1];
+    var[i] = swap ? b : a;
+    var[i - 1] = swap ? a : b;
     for (int c = 0; c < channels; ++c) {
-        t = mu[i * channels + c];
-        mu[i * channels + c] = mu[j * channels + c];
-        mu[j * channels + c] = t;
+        a = mu[i * channels + c];
+        b = mu[(i - 1) * channels + c];
+        mu[i * channels + c] = swap ? b : a;
+        mu[(i - 1) * channels + c] = swap ? a : b;
     }
 }
 
-/* Shadow test of OpenCV's MOG2 (Prati et al.'s brightness/colour distortion):
- * the pixel is a darker copy of a background mode, scaled by a in [tau, 1],
- * within the background threshold. Run on the updated model. */
-RGBDGMM_INLINE int rgbdgmm_is_shadow(const float* x, int channels, int modes, const float* w,
-                                     const float* var, const float* mu, rgbdgmm_mixture_params p)
+/* Bubble one mode per lane up from slot pos while its weight `key` is not
+ * below the weight in the slot above (the lanes of `moving`); returns the
+ * slots they end in. Slots are visited bottom-up, so each lane's chain of
+ * swaps runs in the order a loop over its own pixel would run it. */
+RGBDGMM_INLINE RGBDGMM_HOT rgbdgmm_vi rgbdgmm_bubble_up(rgbdgmm_vf* w, rgbdgmm_vf* var, rgbdgmm_vf* mu, int channels,
+                                                        int slots, rgbdgmm_vi moving, rgbdgmm_vi pos, rgbdgmm_vf key)
 {
-    float total = 0.0f;
-    for (int m = 0; m < modes; ++m) {
-        const float* mean = mu + m * channels;
-        float num = 0.0f;
-        float den = 0.0f;
+    for (int i = slots - 1; i > 0; --i) {
+        rgbdgmm_vi swap = moving & (pos == i) & ((key < w[i - 1]) == 0);
+        if (!rgbdgmm_any(swap)) continue;
+        rgbdgmm_swap_down(w, var, mu, channels, i, swap);
+        pos = swap ? rgbdgmm_splati(i - 1) : pos;
+    }
+    return pos;
+}
+
+/* Shadow test of OpenCV's MOG2 (Prati et al.'s brightness/colour distortion)
+ * in the lanes of `test`: the pixel is a darker copy of a background mode,
+ * scaled by a in [tau, 1], within the background threshold. Run on the
+ * updated model; the modes are visited heaviest first until their weight
+ * share passes TB, and a mode with an all-zero mean ends the search. */
+RGBDGMM_INLINE RGBDGMM_HOT rgbdgmm_vi rgbdgmm_is_shadow(const rgbdgmm_vf* x, int channels, int max_modes, rgbdgmm_vi test,
+                                                        rgbdgmm_vi modes, const rgbdgmm_vf* w, const rgbdgmm_vf* var,
+                                                        const rgbdgmm_vf* mu, rgbdgmm_mixture_params p)
+{
+    rgbdgmm_vi searching = test;
+    rgbdgmm_vi shadow = rgbdgmm_splati(0);
+    rgbdgmm_vf total = rgbdgmm_splatf(0.0f);
+    for (int m = 0; m < max_modes; ++m) {
+        searching = searching & (m < modes);
+        if (!rgbdgmm_any(searching)) break;
+        const rgbdgmm_vf* mean = mu + m * channels;
+        rgbdgmm_vf num = rgbdgmm_splatf(0.0f);
+        rgbdgmm_vf den = rgbdgmm_splatf(0.0f);
         for (int c = 0; c < channels; ++c) {
             num += x[c] * mean[c];
             den += mean[c] * mean[c];
         }
-        if (den == 0.0f) return 0;
-        if (num <= den && num >= p.shadow_threshold * den) {
-            float a = num / den;
-            float dist2a = 0.0f;
-            for (int c = 0; c < channels; ++c) {
-                float d = a * mean[c] - x[c];
-                dist2a += d * d;
-            }
-            if (dist2a < p.var_threshold * var[m] * a * a) return 1;
+        searching = searching & ((den == 0.0f) == 0);
+        rgbdgmm_vi scaled = searching & (num <= den) & (num >= p.shadow_threshold * den);
+        rgbdgmm_vf a = num / den;
+        rgbdgmm_vf dist2a = rgbdgmm_splatf(0.0f);
+        for (int c = 0; c < channels; ++c) {
+            rgbdgmm_vf d = a * mean[c] - x[c];
+            dist2a += d * d;
         }
-        total += w[m];
-        if (total > p.background_ratio) return 0;
+        rgbdgmm_vi hit = scaled & (dist2a < p.var_threshold * var[m] * a * a);
+        shadow = shadow | hit;
+        searching = searching & (hit == 0);
+        total = searching ? total + w[m] : total;
+        searching = searching & ((total > p.background_ratio) == 0);
     }
-    return 0;
+    return shadow;
 }
 
-/* Update pixel `pixel` of a mixture with `max_modes` modes of `channels`
- * channels whose planes are `plane` values apart, with the observation x.
- * Returns the label (0 background, 255 foreground, shadow_value for a shadow)
- * and stores the margin in *margin.
+/* Update RGBDGMM_LANES neighbouring pixels, first .. first + RGBDGMM_LANES - 1,
+ * of a mixture with `max_modes` modes of `channels` channels whose planes are
+ * `plane` values apart, with the observations x[c] (one lane vector per
+ * channel). Only the lanes of `update` learn; the others are left untouched
+ * (pixels with no reading, or padding). Sets *label (0 background, 255
+ * foreground, shadow_value for a shadow) and *margin per lane.
  *
- * It reads and writes no more than the rule needs (fewer bytes and fewer
- * instructions per pixel), without changing a stored byte:
- *   - a mode's variance and mean are read only once x is compared with it,
- *     i.e. up to the first mode that fits (all of them when none fits); the
- *     modes after it only age, which needs their weights alone. The shadow
- *     test, which may look further, reads the rest first (`loaded`).
- *   - a variance and a mean are written back only in the slots whose values
- *     changed: the fitted mode and the slots it bubbled past, or the new
- *     mode and the slots it moved down (`changed_lo`..`changed_hi`). Every
- *     other slot would receive the very bits it holds. Slots that fell out
- *     of use are zeroed, as before.
- * Loops run to the constant max_modes with an early exit, so the compiler
- * can unroll them once the row loop has inlined this function. */
-RGBDGMM_INLINE RGBDGMM_HOT int rgbdgmm_mixture_update(RGBDGMM_GLOBAL float* weight, RGBDGMM_GLOBAL float* variance,
-                                          RGBDGMM_GLOBAL float* mean, RGBDGMM_GLOBAL rgbdgmm_u8* modes_used,
-                                          int pixel, int plane, int max_modes, int channels, const float* x,
-                                          rgbdgmm_mixture_params p, float* margin)
+ * Each lane runs the rule of the header comment on its own pixel, as a
+ * straight line of masked operations; lanes only share control flow, which
+ * moves on once no lane needs a step (rgbdgmm_any), so a lane computes, and
+ * then discards, what another lane needs. It reads and writes no more than
+ * the lanes need, without changing a stored byte:
+ *   - a mode's variance and mean are read only while some lane still looks
+ *     for its fitting mode; modes after that only age, which needs their
+ *     weights alone. A new mode or the shadow test reads the rest first
+ *     (`loaded`: slots 0 .. loaded-1 hold their variances and means);
+ *   - a variance and a mean are written back only where they changed: a
+ *     lane's fitted mode and the slots it bubbled past, or its new mode and
+ *     the slots it moved down (lo .. hi), and slots that fell out of use,
+ *     which are zeroed. Every other lane of such a store keeps its bytes.
+ * Loops run to the constant max_modes with early exits, so the compiler can
+ * unroll them once the row loop has inlined this function. */
+RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_mixture_update(RGBDGMM_GLOBAL float* weight, RGBDGMM_GLOBAL float* variance,
+                                                       RGBDGMM_GLOBAL float* mean, RGBDGMM_GLOBAL rgbdgmm_u8* modes_used,
+                                                       int first, int plane, int max_modes, int channels,
+                                                       const rgbdgmm_vf* x, rgbdgmm_vi update, rgbdgmm_mixture_params p,
+                                                       rgbdgmm_vi* label, rgbdgmm_vf* margin)
 {
-    float w[RGBDGMM_MAX_MODES];
-    float var[RGBDGMM_MAX_MODES];
-    float mu[RGBDGMM_MAX_MODES * RGBDGMM_MAX_CHANNELS];
-    float d[RGBDGMM_MAX_CHANNELS];
-    const int modes_before = modes_used[pixel];
-    int modes = modes_before;
+    rgbdgmm_vf w[RGBDGMM_MAX_MODES];
+    rgbdgmm_vf var[RGBDGMM_MAX_MODES];
+    rgbdgmm_vf mu[RGBDGMM_MAX_MODES * RGBDGMM_MAX_CHANNELS];
+    const rgbdgmm_vi zero = rgbdgmm_splati(0);
+    const rgbdgmm_vf zero_f = rgbdgmm_splatf(0.0f);
+    const rgbdgmm_vi modes_before = update ? rgbdgmm_vload_u8(modes_used + first) : zero;
+    rgbdgmm_vi modes = modes_before;
+    rgbdgmm_vi fitted = zero;
+    rgbdgmm_vi background = zero;
+    rgbdgmm_vi pos = zero;                       /* the fitted or new mode's slot */
+    rgbdgmm_vi lo = rgbdgmm_splati(max_modes);   /* slots whose variance and mean changed */
+    rgbdgmm_vi hi = rgbdgmm_splati(-1);
+    rgbdgmm_vf key = rgbdgmm_splatf(0.0f);       /* the fitted mode's weight, before pruning */
+    rgbdgmm_vf total = rgbdgmm_splatf(0.0f);
+    rgbdgmm_vf nearest = rgbdgmm_splatf(RGBDGMM_FLT_MAX);
+    int loaded = 0; /* slots 0 .. loaded-1 hold their variances and means */
+    int aged = 0;   /* slots 0 .. aged-1 hold their new weights */
 
-    int fits = 0;
-    int background = 0;
-    float total = 0.0f;
-    float nearest = RGBDGMM_FLT_MAX;
-    int changed_lo = max_modes; /* slots whose variance and mean changed */
-    int changed_hi = -1;
-    int m = 0;
-
-    /* The modes up to the first one that fits: aged, compared with x, and the
-     * fitting one updated and bubbled up past lighter predecessors. */
-    for (; m < max_modes; ++m) {
-        if (m >= modes) break;
-        w[m] = weight[rgbdgmm_mode_index(m, pixel, plane)];
-        float v = variance[rgbdgmm_mode_index(m, pixel, plane)];
-        var[m] = v;
-        float dist2 = 0.0f;
-        for (int c = 0; c < channels; ++c) {
-            float mc = mean[rgbdgmm_mean_index(m, c, channels, pixel, plane)];
-            mu[m * channels + c] = mc;
-            d[c] = mc - x[c];
-            dist2 += d[c] * d[c];
-        }
-        float wm = p.one_minus_alpha * w[m] + p.prune;
-        int swaps = 0;
-        float tb = p.var_threshold * v;
-        if (total < p.background_ratio) {
-            if (dist2 < tb) background = 1;
-            nearest = rgbdgmm_minf(nearest, dist2 / tb);
-        }
-        if (dist2 < p.var_threshold_gen * v) {
-            fits = 1;
-            wm += p.alpha;
-            float rho = p.alpha / wm;
-            for (int c = 0; c < channels; ++c) mu[m * channels + c] -= rho * d[c];
-            float vmin = rgbdgmm_maxf(p.var_min, rgbdgmm_noise_variance(mu[m * channels], p));
-            float vnew = v + rho * (dist2 - v);
-            vnew = rgbdgmm_maxf(vnew, vmin);
-            vnew = rgbdgmm_minf(vnew, rgbdgmm_maxf(p.var_max, vmin));
-            var[m] = vnew;
-            /* The lighter modes above have their new weights already;
-             * w[m] still holds this mode's old one until stored below. */
-            for (int i = m; i > 0; --i) {
-                if (wm < w[i - 1]) break;
-                ++swaps;
-                rgbdgmm_swap_modes(w, var, mu, channels, i, i - 1);
+    /* Every mode in use ages; until a lane's first fitting mode, each is
+     * compared with x and the fitting one updated. Pruning a mode shortens
+     * the loop for that lane, as in MOG2. */
+    for (int m = 0; m < max_modes; ++m) {
+        const rgbdgmm_vi active = m < modes;
+        if (!rgbdgmm_any(active)) break;
+        const rgbdgmm_vi searching = active & (fitted == 0);
+        rgbdgmm_vf wm = p.one_minus_alpha * rgbdgmm_vload(weight + rgbdgmm_mode_index(m, first, plane)) + p.prune;
+        if (rgbdgmm_any(searching)) {
+            loaded = m + 1;
+            const rgbdgmm_vf v = rgbdgmm_vload(variance + rgbdgmm_mode_index(m, first, plane));
+            rgbdgmm_vf d[RGBDGMM_MAX_CHANNELS];
+            rgbdgmm_vf dist2 = rgbdgmm_splatf(0.0f);
+            for (int c = 0; c < channels; ++c) {
+                mu[m * channels + c] = rgbdgmm_vload(mean + rgbdgmm_mean_index(m, c, channels, first, plane));
+                d[c] = mu[m * channels + c] - x[c];
+                dist2 += d[c] * d[c];
             }
-            changed_lo = m - swaps;
-            changed_hi = m;
+            var[m] = v;
+            const rgbdgmm_vf tb = p.var_threshold * v;
+            const rgbdgmm_vi in_background = searching & (total < p.background_ratio);
+            background = background | (in_background & (dist2 < tb));
+            nearest = in_background ? rgbdgmm_vminf(nearest, dist2 / tb) : nearest;
+            const rgbdgmm_vi fits = searching & (dist2 < p.var_threshold_gen * v);
+            if (rgbdgmm_any(fits)) {
+                const rgbdgmm_vf wf = wm + p.alpha;
+                const rgbdgmm_vf rho = p.alpha / wf;
+                for (int c = 0; c < channels; ++c)
+                    mu[m * channels + c] = fits ? mu[m * channels + c] - rho * d[c] : mu[m * channels + c];
+                const rgbdgmm_vf vmin = rgbdgmm_vmaxf(rgbdgmm_splatf(p.var_min), rgbdgmm_noise_variance(mu[m * channels], p));
+                rgbdgmm_vf vnew = v + rho * (dist2 - v);
+                vnew = rgbdgmm_vmaxf(vnew, vmin);
+                vnew = rgbdgmm_vminf(vnew, rgbdgmm_vmaxf(rgbdgmm_splatf(p.var_max), vmin));
+                var[m] = fits ? vnew : v;
+                wm = fits ? wf : wm;
+                key = fits ? wf : key;
+                pos = fits ? rgbdgmm_splati(m) : pos;
+                fitted = fitted | fits;
+            }
         }
-        if (wm < -p.prune) {
-            wm = 0.0f;
-            --modes;
-        }
-        w[m - swaps] = wm;
-        total += wm;
-        if (fits) {
-            ++m;
-            break;
-        }
-    }
-    int loaded = m; /* slots 0..loaded-1 hold their variances and means */
-
-    /* The modes after the one that fitted only age. */
-    for (; m < max_modes; ++m) {
-        if (m >= modes) break;
-        float wm = p.one_minus_alpha * weight[rgbdgmm_mode_index(m, pixel, plane)] + p.prune;
-        if (wm < -p.prune) {
-            wm = 0.0f;
-            --modes;
-        }
+        const rgbdgmm_vi drop = active & (wm < -p.prune);
+        wm = drop ? rgbdgmm_splatf(0.0f) : wm;
+        modes = drop ? modes - 1 : modes;
         w[m] = wm;
-        total += wm;
+        total = active ? total + wm : total;
+        aged = m + 1;
     }
 
-    /* |total| > eps as two comparisons: the same truth value, NaN included,
-     * in fewer instructions than through rgbdgmm_absf (g++ -O3). */
-    float inv_total = 0.0f;
-    if (total > RGBDGMM_FLT_EPSILON || total < -RGBDGMM_FLT_EPSILON) inv_total = 1.0f / total;
-    /* The weights are normalised on their way out (the store below), unless
-     * the new mode or the shadow test reads them first: then here, and the
-     * store multiplies by 1.0f, which leaves every value it can see as is. */
-    if ((!fits && p.alpha > 0.0f) || (!background && p.detect_shadows)) {
-        for (m = 0; m < max_modes; ++m) {
-            if (m >= modes) break;
-            w[m] *= inv_total;
-        }
-        inv_total = 1.0f;
+    /* The fitted mode bubbles up past lighter predecessors (their new,
+     * unnormalised weights), then the weights are normalised, guarded
+     * against a zero sum. */
+    hi = fitted ? pos : hi;
+    pos = rgbdgmm_bubble_up(w, var, mu, channels, loaded, fitted, pos, key);
+    lo = fitted ? pos : lo;
+    const rgbdgmm_vi nonzero = (total > RGBDGMM_FLT_EPSILON) | (total < -RGBDGMM_FLT_EPSILON);
+    const rgbdgmm_vf inv_total = nonzero ? 1.0f / total : rgbdgmm_splatf(0.0f);
+    for (int m = 0; m < max_modes; ++m) {
+        if (!rgbdgmm_any(m < modes)) break;
+        w[m] *= inv_total;
     }
 
-    if (!fits && p.alpha > 0.0f) {
-        /* Every mode in use was compared, so all of them are loaded. */
-        int slot = modes == max_modes ? max_modes - 1 : modes++;
-        loaded = modes;
-        if (modes == 1) {
-            w[slot] = 1.0f;
-        } else {
-            w[slot] = p.alpha;
-            for (int i = 0; i < max_modes - 1; ++i) {
-                if (i >= modes - 1) break;
-                w[i] *= p.one_minus_alpha;
-            }
-        }
-        for (int c = 0; c < channels; ++c) mu[slot * channels + c] = x[c];
-        var[slot] = rgbdgmm_maxf(p.var_init, rgbdgmm_noise_variance(x[0], p));
-        changed_hi = slot;
-        changed_lo = slot;
-        for (int i = modes - 1; i > 0; --i) {
-            if (p.alpha < w[i - 1]) break;
-            rgbdgmm_swap_modes(w, var, mu, channels, i, i - 1);
-            changed_lo = i - 1;
-        }
-    }
-
-    int label = RGBDGMM_LABEL_FOREGROUND;
-    if (background) {
-        label = RGBDGMM_LABEL_BACKGROUND;
-    } else if (p.detect_shadows) {
-        /* The slots after the fitted one hold what was read: fetch them. */
-        for (m = loaded; m < max_modes; ++m) {
-            if (m >= modes) break;
-            var[m] = variance[rgbdgmm_mode_index(m, pixel, plane)];
+    const rgbdgmm_vi creates = update & (fitted == 0);
+    const int any_creates = p.alpha > 0.0f && rgbdgmm_any(creates);
+    const int any_shadow_test = p.detect_shadows && rgbdgmm_any(update & (background == 0));
+    if (any_creates || any_shadow_test) {
+        for (int m = loaded; m < max_modes; ++m) {
+            var[m] = rgbdgmm_vload(variance + rgbdgmm_mode_index(m, first, plane));
             for (int c = 0; c < channels; ++c)
-                mu[m * channels + c] = mean[rgbdgmm_mean_index(m, c, channels, pixel, plane)];
+                mu[m * channels + c] = rgbdgmm_vload(mean + rgbdgmm_mean_index(m, c, channels, first, plane));
+            if (m >= aged) w[m] = rgbdgmm_splatf(0.0f);
         }
-        if (rgbdgmm_is_shadow(x, channels, modes, w, var, mu, p)) label = p.shadow_value;
+        loaded = max_modes;
+        aged = max_modes;
+    }
+
+    /* With no fit (and alpha > 0) a new mode w = alpha, mean = x,
+     * var = var_init replaces the weakest or takes the next free slot; the
+     * others are scaled by 1 - alpha, and it bubbles up past the modes
+     * lighter than alpha. */
+    if (any_creates) {
+        const rgbdgmm_vi full = modes == max_modes;
+        const rgbdgmm_vi slot = full ? rgbdgmm_splati(max_modes - 1) : modes;
+        modes = creates & (full == 0) ? modes + 1 : modes;
+        const rgbdgmm_vf var_new = rgbdgmm_vmaxf(rgbdgmm_splatf(p.var_init), rgbdgmm_noise_variance(x[0], p));
+        const rgbdgmm_vf w_new = slot == 0 ? rgbdgmm_splatf(1.0f) : rgbdgmm_splatf(p.alpha);
+        for (int m = 0; m < max_modes; ++m) {
+            const rgbdgmm_vi here = creates & (slot == m);
+            const rgbdgmm_vi older = creates & (m < slot);
+            w[m] = here ? w_new : (older ? w[m] * p.one_minus_alpha : w[m]);
+            var[m] = here ? var_new : var[m];
+            for (int c = 0; c < channels; ++c) mu[m * channels + c] = here ? x[c] : mu[m * channels + c];
+        }
+        hi = creates ? slot : hi;
+        pos = rgbdgmm_bubble_up(w, var, mu, channels, max_modes, creates, slot, rgbdgmm_splatf(p.alpha));
+        lo = creates ? pos : lo;
+    }
+
+    *label = background ? rgbdgmm_splati(RGBDGMM_LABEL_BACKGROUND) : rgbdgmm_splati(RGBDGMM_LABEL_FOREGROUND);
+    if (any_shadow_test) {
+        const rgbdgmm_vi shadow =
+            rgbdgmm_is_shadow(x, channels, max_modes, update & (background == 0), modes, w, var, mu, p);
+        *label = shadow ? rgbdgmm_splati(p.shadow_value) : *label;
     }
     *margin = nearest;
 
     if (p.alpha > 0.0f) {
-        for (m = 0; m < max_modes; ++m) {
-            if (m >= modes) break;
-            weight[rgbdgmm_mode_index(m, pixel, plane)] = w[m] * inv_total;
-            if (m < changed_lo || m > changed_hi) continue;
-            variance[rgbdgmm_mode_index(m, pixel, plane)] = var[m];
+        for (int m = 0; m < max_modes; ++m) {
+            const rgbdgmm_vi in_use = m < modes;
+            const rgbdgmm_vi dropped = (in_use == 0) & (m < modes_before);
+            const rgbdgmm_vi store_weight = update & (in_use | dropped);
+            if (!rgbdgmm_any(store_weight)) break;
+            /* Slots beyond `aged` or `loaded` are only ever stored as zeros
+             * (uniform tests, so those registers are never read). */
+            rgbdgmm_vstore_masked(weight + rgbdgmm_mode_index(m, first, plane), store_weight,
+                                  m < aged ? (in_use ? w[m] : zero_f) : zero_f);
+            const rgbdgmm_vi store_rest = update & ((in_use & (m >= lo) & (m <= hi)) | dropped);
+            if (!rgbdgmm_any(store_rest)) continue;
+            rgbdgmm_vstore_masked(variance + rgbdgmm_mode_index(m, first, plane), store_rest,
+                                  m < loaded ? (in_use ? var[m] : zero_f) : zero_f);
             for (int c = 0; c < channels; ++c)
-                mean[rgbdgmm_mean_index(m, c, channels, pixel, plane)] = mu[m * channels + c];
+                rgbdgmm_vstore_masked(mean + rgbdgmm_mean_index(m, c, channels, first, plane), store_rest,
+                                      m < loaded ? (in_use ? mu[m * channels + c] : zero_f) : zero_f);
         }
-        for (; m < max_modes; ++m) {
-            if (m >= modes_before) break;
-            weight[rgbdgmm_mode_index(m, pixel, plane)] = 0.0f;
-            variance[rgbdgmm_mode_index(m, pixel, plane)] = 0.0f;
-            for (int c = 0; c < channels; ++c) mean[rgbdgmm_mean_index(m, c, channels, pixel, plane)] = 0.0f;
-        }
-        modes_used[pixel] = (rgbdgmm_u8)modes;
+        rgbdgmm_vstore_u8_masked(modes_used + first, update, modes);
     }
-    return label;
 }
 
 /* The background value of a pixel: the weighted mean of its heaviest modes

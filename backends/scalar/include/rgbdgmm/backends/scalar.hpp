@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
+#include <type_traits>
 
 #include "rgbdgmm/depth.hpp"
 #include "rgbdgmm/frame.hpp"
@@ -25,6 +27,61 @@ namespace scalar {
 
 using rgbdgmm::load_depth_mm;
 
+/// RGBDGMM_LANES neighbouring pixels of a row as the mixture update takes
+/// them: observations and the lanes that learn, in; labels and margins, out.
+struct LaneBatch {
+    rgbdgmm_vf x[RGBDGMM_MAX_CHANNELS];
+    rgbdgmm_vi update;
+    rgbdgmm_vi label;
+    rgbdgmm_vf margin;
+};
+
+/// The mixture update of pixels [first, first + n) of m, n <= RGBDGMM_LANES:
+/// in place for a whole batch; a shorter run (a row's last pixels) through a
+/// copy padded to whole lanes, so no pixel outside the run is read or written
+/// (the next row may be another thread's band, or past the plane's end).
+template <int Modes, int Channels>
+void update_lanes(MixtureState& m, int first, int n, const rgbdgmm_mixture_params& p, LaneBatch& b)
+{
+    constexpr int L = RGBDGMM_LANES;
+    if (n == L) {
+        rgbdgmm_mixture_update(m.weight.data(), m.variance.data(), m.mean.data(), m.modes_used.data(), first, m.plane(),
+                               Modes, Channels, b.x, b.update, p, &b.label, &b.margin);
+        return;
+    }
+    float weight[Modes * L] = {};
+    float variance[Modes * L] = {};
+    float mean[Modes * Channels * L] = {};
+    std::uint8_t modes[L] = {};
+    const std::size_t plane = static_cast<std::size_t>(m.plane());
+    const std::size_t bytes = static_cast<std::size_t>(n) * sizeof(float);
+    auto each_plane = [&](auto&& copy) {
+        for (int k = 0; k < Modes; ++k) {
+            copy(m.weight.data() + k * plane + first, weight + k * L);
+            copy(m.variance.data() + k * plane + first, variance + k * L);
+        }
+        for (int k = 0; k < Modes * Channels; ++k) copy(m.mean.data() + k * plane + first, mean + k * L);
+    };
+    each_plane([&](const float* state, float* lanes) { std::memcpy(lanes, state, bytes); });
+    std::memcpy(modes, m.modes_used.data() + first, static_cast<std::size_t>(n));
+    for (int l = n; l < L; ++l) b.update[l] = 0;
+    rgbdgmm_mixture_update(weight, variance, mean, modes, 0, L, Modes, Channels, b.x, b.update, p, &b.label, &b.margin);
+    each_plane([&](float* state, const float* lanes) { std::memcpy(state, lanes, bytes); });
+    std::memcpy(m.modes_used.data() + first, modes, static_cast<std::size_t>(n));
+}
+
+/// Runs batch(x0, n) over a row of `width` pixels: whole batches of
+/// RGBDGMM_LANES (n a compile-time constant there, so the per-lane loops
+/// unroll), then the rest.
+template <class Batch>
+void for_each_batch(int width, Batch&& batch)
+{
+    constexpr int L = RGBDGMM_LANES;
+    int x0 = 0;
+    for (; x0 + L <= width; x0 += L) batch(x0, std::integral_constant<int, L>{});
+    if (x0 < width) batch(x0, width - x0);
+}
+
 /// Colour (or augmented B,G,R,D) mixture on rows [y0, y1).
 template <class P>
 void colour_rows(State& s, const FrameInputs& in, const FrameParams& fp, Result& out, int y0, int y1)
@@ -33,20 +90,25 @@ void colour_rows(State& s, const FrameInputs& in, const FrameParams& fp, Result&
     const int width = m.width;
     for (int y = y0; y < y1; ++y) {
         const std::uint8_t* row = in.colour.row<std::uint8_t>(y);
-        for (int x = 0; x < width; ++x) {
-            const int p = y * width + x;
-            float obs[RGBDGMM_MAX_CHANNELS];
-            rgbdgmm_load_bgr8(row, x, obs);
-            if constexpr (P::augmented) {
-                float mm;
-                obs[3] = load_depth_mm<typename P::depth_layout>(in.depth, x, y, &mm) ? mm * fp.augmented_depth_scale : 0.0f;
+        for_each_batch(width, [&](int x0, auto n) {
+            LaneBatch b{};
+            b.update = rgbdgmm_splati(-1);
+            for (int l = 0; l < n; ++l) {
+                float obs[RGBDGMM_MAX_CHANNELS];
+                rgbdgmm_load_bgr8(row, x0 + l, obs);
+                if constexpr (P::augmented) {
+                    float mm;
+                    obs[3] = load_depth_mm<typename P::depth_layout>(in.depth, x0 + l, y, &mm) ? mm * fp.augmented_depth_scale : 0.0f;
+                }
+                for (int c = 0; c < P::colour_channels; ++c) b.x[c][l] = obs[c];
             }
-            float margin;
-            const int label = rgbdgmm_mixture_update(m.weight.data(), m.variance.data(), m.mean.data(), m.modes_used.data(),
-                                                     p, m.plane(), P::modes, P::colour_channels, obs, fp.colour, &margin);
-            out.colour_mask.data[p] = static_cast<std::uint8_t>(label);
-            out.colour_margin.data[p] = margin;
-        }
+            const int first = y * width + x0;
+            update_lanes<P::modes, P::colour_channels>(m, first, n, fp.colour, b);
+            for (int l = 0; l < n; ++l) {
+                out.colour_mask.data[first + l] = static_cast<std::uint8_t>(b.label[l]);
+                out.colour_margin.data[first + l] = b.margin[l];
+            }
+        });
     }
 }
 
@@ -58,17 +120,21 @@ void depth_rows(State& s, const FrameInputs& in, const FrameParams& fp, Result& 
     MixtureState& m = s.depth;
     const int width = m.width;
     for (int y = y0; y < y1; ++y) {
-        for (int x = 0; x < width; ++x) {
-            const int p = y * width + x;
-            float mm;
-            int label = RGBDGMM_LABEL_BACKGROUND;
-            float margin = RGBDGMM_MARGIN_NO_READING;
-            if (load_depth_mm<typename P::depth_layout>(in.depth, x, y, &mm))
-                label = rgbdgmm_mixture_update(m.weight.data(), m.variance.data(), m.mean.data(), m.modes_used.data(), p,
-                                               m.plane(), P::modes, 1, &mm, fp.depth, &margin);
-            out.depth_mask.data[p] = static_cast<std::uint8_t>(label);
-            out.depth_margin.data[p] = margin;
-        }
+        for_each_batch(width, [&](int x0, auto n) {
+            LaneBatch b{};
+            for (int l = 0; l < n; ++l) {
+                float mm;
+                b.update[l] = load_depth_mm<typename P::depth_layout>(in.depth, x0 + l, y, &mm) ? -1 : 0;
+                b.x[0][l] = mm;
+            }
+            const int first = y * width + x0;
+            update_lanes<P::modes, 1>(m, first, n, fp.depth, b);
+            for (int l = 0; l < n; ++l) {
+                const bool reading = b.update[l] != 0;
+                out.depth_mask.data[first + l] = static_cast<std::uint8_t>(reading ? b.label[l] : RGBDGMM_LABEL_BACKGROUND);
+                out.depth_margin.data[first + l] = reading ? b.margin[l] : RGBDGMM_MARGIN_NO_READING;
+            }
+        });
     }
 }
 
