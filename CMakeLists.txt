@@ -8,6 +8,7 @@ option(RGBDGMM_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
 option(RGBDGMM_BUILD_EXAMPLES "Build the examples and the rgbdgmm tool" ${PROJECT_IS_TOP_LEVEL})
 option(RGBDGMM_BUILD_BENCHMARKS "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(RGBDGMM_INSTALL "Generate the install rules" ${PROJECT_IS_TOP_LEVEL})
+option(RGBDGMM_NATIVE "Compile this project's own tests, examples and benchmarks for the building machine's CPU (-march=native)" ${PROJECT_IS_TOP_LEVEL})
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV QUIET COMPONENTS core imgproc imgcodecs videoio video)
@@ -95,6 +96,14 @@ if(RGBDGMM_INSTALL)
     install(FILES ${CMAKE_CURRENT_BINARY_DIR}/rgbdgmmConfig.cmake
         ${CMAKE_CURRENT_BINARY_DIR}/rgbdgmmConfigVersion.cmake DESTINATION ${config_dir})
     install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/rgbdgmm)
+endif()
+
+# The project's own executables use the building CPU's widest vectors (16
+# lanes with AVX-512, 8 with AVX, kernel/compat.h): the same bytes as any
+# other width, faster. A directory option, not a usage requirement: consumers
+# choose their own target. Turn it off to run the binaries on another CPU.
+if(RGBDGMM_NATIVE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    add_compile_options(-march=native)
 endif()
 
 if(RGBDGMM_BUILD_TESTS)

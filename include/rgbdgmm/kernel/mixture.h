@@ -219,10 +219,7 @@ RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_mixture_update(RGBDGMM_GLOBAL float* wei
     lo = fitted ? pos : lo;
     const rgbdgmm_vi nonzero = (total > RGBDGMM_FLT_EPSILON) | (total < -RGBDGMM_FLT_EPSILON);
     const rgbdgmm_vf inv_total = nonzero ? 1.0f / total : rgbdgmm_splatf(0.0f);
-    for (int m = 0; m < max_modes; ++m) {
-        if (!rgbdgmm_any(m < modes)) break;
-        w[m] *= inv_total;
-    }
+    for (int m = 0; m < aged; ++m) w[m] *= inv_total;
 
     const rgbdgmm_vi creates = update & (fitted == 0);
     const int any_creates = p.alpha > 0.0f && rgbdgmm_any(creates);
