@@ -25,3 +25,11 @@ endif()
 add_executable(bench_mixture bench_mixture.cpp)
 target_include_directories(bench_mixture PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(bench_mixture PRIVATE rgbdgmm::rgbdgmm benchmark::benchmark)
+
+# The same update one lane wide (RGBDGMM_LANES=1: a pixel at a time, nothing
+# side by side), to measure what running lanes in parallel gains:
+#   <build>/bench/bench_mixture_one_lane against <build>/bench/bench_mixture
+add_executable(bench_mixture_one_lane bench_mixture.cpp)
+target_include_directories(bench_mixture_one_lane PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(bench_mixture_one_lane PRIVATE rgbdgmm::rgbdgmm benchmark::benchmark)
+target_compile_definitions(bench_mixture_one_lane PRIVATE RGBDGMM_LANES=1)

@@ -49,25 +49,27 @@ void update_lanes(MixtureState& m, int first, int n, const rgbdgmm_mixture_param
                                Modes, Channels, b.x, b.update, p, &b.label, &b.margin);
         return;
     }
-    float weight[Modes * L] = {};
-    float variance[Modes * L] = {};
-    float mean[Modes * Channels * L] = {};
-    std::uint8_t modes[L] = {};
-    const std::size_t plane = static_cast<std::size_t>(m.plane());
-    const std::size_t bytes = static_cast<std::size_t>(n) * sizeof(float);
-    auto each_plane = [&](auto&& copy) {
-        for (int k = 0; k < Modes; ++k) {
-            copy(m.weight.data() + k * plane + first, weight + k * L);
-            copy(m.variance.data() + k * plane + first, variance + k * L);
-        }
-        for (int k = 0; k < Modes * Channels; ++k) copy(m.mean.data() + k * plane + first, mean + k * L);
-    };
-    each_plane([&](const float* state, float* lanes) { std::memcpy(lanes, state, bytes); });
-    std::memcpy(modes, m.modes_used.data() + first, static_cast<std::size_t>(n));
-    for (int l = n; l < L; ++l) b.update[l] = 0;
-    rgbdgmm_mixture_update(weight, variance, mean, modes, 0, L, Modes, Channels, b.x, b.update, p, &b.label, &b.margin);
-    each_plane([&](float* state, const float* lanes) { std::memcpy(state, lanes, bytes); });
-    std::memcpy(m.modes_used.data() + first, modes, static_cast<std::size_t>(n));
+    if constexpr (L > 1) {  // with one lane every run is a whole batch
+        float weight[Modes * L] = {};
+        float variance[Modes * L] = {};
+        float mean[Modes * Channels * L] = {};
+        std::uint8_t modes[L] = {};
+        const std::size_t plane = static_cast<std::size_t>(m.plane());
+        const std::size_t bytes = static_cast<std::size_t>(n) * sizeof(float);
+        auto each_plane = [&](auto&& copy) {
+            for (int k = 0; k < Modes; ++k) {
+                copy(m.weight.data() + k * plane + first, weight + k * L);
+                copy(m.variance.data() + k * plane + first, variance + k * L);
+            }
+            for (int k = 0; k < Modes * Channels; ++k) copy(m.mean.data() + k * plane + first, mean + k * L);
+        };
+        each_plane([&](const float* state, float* lanes) { std::memcpy(lanes, state, bytes); });
+        std::memcpy(modes, m.modes_used.data() + first, static_cast<std::size_t>(n));
+        for (int l = n; l < L; ++l) b.update[l] = 0;
+        rgbdgmm_mixture_update(weight, variance, mean, modes, 0, L, Modes, Channels, b.x, b.update, p, &b.label, &b.margin);
+        each_plane([&](float* state, const float* lanes) { std::memcpy(state, lanes, bytes); });
+        std::memcpy(m.modes_used.data() + first, modes, static_cast<std::size_t>(n));
+    }
 }
 
 /// Runs batch(x0, n) over a row of `width` pixels: whole batches of
