@@ -104,6 +104,12 @@ typedef int rgbdgmm_vi;
 #if !defined(__GNUC__) && !defined(__clang__)
 #error "rgbdgmm: the host kernels need GCC or Clang vector extensions (vector_size)"
 #endif
+/* Host code whose types or loops depend on the lane count sits in an inline
+ * namespace of this name, so translation units compiled for different
+ * targets (hence lane counts) can be linked into one program. */
+#define RGBDGMM_LANE_ABI_CAT(a, b) a##b
+#define RGBDGMM_LANE_ABI_NAME(n) RGBDGMM_LANE_ABI_CAT(lanes, n)
+#define RGBDGMM_LANE_ABI RGBDGMM_LANE_ABI_NAME(RGBDGMM_LANES)
 typedef float rgbdgmm_vf __attribute__((vector_size(4 * RGBDGMM_LANES)));
 typedef int rgbdgmm_vi __attribute__((vector_size(4 * RGBDGMM_LANES)));
 typedef std::uint8_t rgbdgmm_vu8 __attribute__((vector_size(RGBDGMM_LANES)));

@@ -225,14 +225,18 @@ RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_mixture_update(RGBDGMM_GLOBAL float* wei
     const int any_creates = p.alpha > 0.0f && rgbdgmm_any(creates);
     const int any_shadow_test = p.detect_shadows && rgbdgmm_any(update & (background == 0));
     if (any_creates || any_shadow_test) {
-        for (int m = loaded; m < max_modes; ++m) {
+        /* Both read every slot in use; a new mode also takes the next one. */
+        const rgbdgmm_vi next = any_creates ? creates : zero;
+        int m = loaded;
+        for (; m < max_modes; ++m) {
+            if (!rgbdgmm_any((m < modes) | (next & (m == modes)))) break;
             var[m] = rgbdgmm_vload(variance + rgbdgmm_mode_index(m, first, plane));
             for (int c = 0; c < channels; ++c)
                 mu[m * channels + c] = rgbdgmm_vload(mean + rgbdgmm_mean_index(m, c, channels, first, plane));
             if (m >= aged) w[m] = rgbdgmm_splatf(0.0f);
         }
-        loaded = max_modes;
-        aged = max_modes;
+        loaded = m;
+        aged = rgbdgmm_maxi(aged, m);
     }
 
     /* With no fit (and alpha > 0) a new mode w = alpha, mean = x,
@@ -245,7 +249,7 @@ RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_mixture_update(RGBDGMM_GLOBAL float* wei
         modes = creates & (full == 0) ? modes + 1 : modes;
         const rgbdgmm_vf var_new = rgbdgmm_vmaxf(rgbdgmm_splatf(p.var_init), rgbdgmm_noise_variance(x[0], p));
         const rgbdgmm_vf w_new = slot == 0 ? rgbdgmm_splatf(1.0f) : rgbdgmm_splatf(p.alpha);
-        for (int m = 0; m < max_modes; ++m) {
+        for (int m = 0; m < loaded; ++m) {
             const rgbdgmm_vi here = creates & (slot == m);
             const rgbdgmm_vi older = creates & (m < slot);
             w[m] = here ? w_new : (older ? w[m] * p.one_minus_alpha : w[m]);
@@ -253,7 +257,7 @@ RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_mixture_update(RGBDGMM_GLOBAL float* wei
             for (int c = 0; c < channels; ++c) mu[m * channels + c] = here ? x[c] : mu[m * channels + c];
         }
         hi = creates ? slot : hi;
-        pos = rgbdgmm_bubble_up(w, var, mu, channels, max_modes, creates, slot, rgbdgmm_splatf(p.alpha));
+        pos = rgbdgmm_bubble_up(w, var, mu, channels, loaded, creates, slot, rgbdgmm_splatf(p.alpha));
         lo = creates ? pos : lo;
     }
 

@@ -27,6 +27,9 @@ namespace scalar {
 
 using rgbdgmm::load_depth_mm;
 
+// The mixture stages batch pixels by lanes: see kernel/compat.h's RGBDGMM_LANE_ABI.
+inline namespace RGBDGMM_LANE_ABI {
+
 /// RGBDGMM_LANES neighbouring pixels of a row as the mixture update takes
 /// them: observations and the lanes that learn, in; labels and margins, out.
 struct LaneBatch {
@@ -139,6 +142,8 @@ void depth_rows(State& s, const FrameInputs& in, const FrameParams& fp, Result& 
         });
     }
 }
+
+}  // namespace RGBDGMM_LANE_ABI
 
 /// Fusion on rows [y0, y1) of the colour frame, from the colour masks and
 /// the depth evidence in the colour frame's grid: the registered planes when

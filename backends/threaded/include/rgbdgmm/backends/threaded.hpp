@@ -9,11 +9,11 @@
 // which thread runs a band cannot change a result. tests/test_backends.cpp
 // compares it with the scalar backend byte for byte after every frame.
 //
-// The per-pixel arithmetic exists once, in kernel/mixture.h. A lane-vectorised
-// copy of it (16 pixels per step, branches turned into selects) was measured
-// here slower than the scalar rows at the x86-64 baseline (18 vs 11 ms per
-// core, 640x480 colour, M = 5) and only level with -march=native, since every
-// lane pays for the slowest lane's modes; it was dropped.
+// The per-pixel arithmetic exists once, in kernel/mixture.h, written over
+// lane vectors: each band's rows run RGBDGMM_LANES pixels side by side in
+// SIMD registers (kernel/compat.h); the lane count never changes a byte.
+// Bands are whole rows and a row's last, partial batch goes through a padded
+// copy (scalar::update_lanes), so no thread touches another band's pixels.
 //
 // Registration (segmenter.hpp's engine contract: process_registered and
 // process_raw_registered) runs the passes of kernel/registration.h on bands
