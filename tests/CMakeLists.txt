@@ -72,6 +72,25 @@ else()
     rgbdgmm_add_test(backends test_backends.cpp LIBS rgbdgmm::threaded)
     rgbdgmm_add_test(registration_backends test_registration_backends.cpp LIBS rgbdgmm::threaded)
 endif()
+# The lane count never changes a byte: the scalar backend's digest of every
+# cross-check run, built one lane wide, 8 lanes wide at the x86-64 baseline
+# (SSE2, so each lane vector spans two registers), and with this build's own
+# flags (RGBDGMM_NATIVE: the building CPU's widest lanes), must be the same.
+set(lane_digests)
+foreach(variant IN ITEMS one_lane eight_lanes this_build)
+    add_executable(lane_digest_${variant} lane_digest.cpp)
+    target_link_libraries(lane_digest_${variant} PRIVATE rgbdgmm::rgbdgmm)
+    list(APPEND lane_digests $<TARGET_FILE:lane_digest_${variant}>)
+endforeach()
+target_compile_definitions(lane_digest_one_lane PRIVATE RGBDGMM_LANES=1)
+target_compile_definitions(lane_digest_eight_lanes PRIVATE RGBDGMM_LANES=8)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+    # -Wno-psabi: GCC notes that 32-byte vectors without AVX pass differently.
+    target_compile_options(lane_digest_eight_lanes PRIVATE -march=x86-64 -Wno-psabi)
+endif()
+add_test(NAME lane_widths COMMAND ${CMAKE_COMMAND} "-DPROGRAMS=${lane_digests}"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/compile/same_output.cmake)
+
 # The same canary built with contraction on (-ffp-contract=fast -mfma): the
 # check must find differences, showing it detects fused multiply-adds. Built without
 # rgbdgmm::core's usage requirements, which would put -ffp-contract=off last.

@@ -33,8 +33,8 @@ struct Pixel {
         s.mean = mean;
         s.modes_used[0] = modes;
         rgbdgmm::scalar::LaneBatch b{};
-        for (int c = 0; c < C; ++c) b.x[c][0] = x[c];
-        b.update[0] = -1;
+        for (int c = 0; c < C; ++c) rgbdgmm::scalar::set_lane(b.x[c], 0, x[c]);
+        rgbdgmm::scalar::set_lane(b.update, 0, -1);
         if (M == 3 && C == 1)
             rgbdgmm::scalar::update_lanes<3, 1>(s, 0, 1, p, b);
         else if (M == 5 && C == 1)
@@ -47,8 +47,8 @@ struct Pixel {
         variance = s.variance;
         mean = s.mean;
         modes = s.modes_used[0];
-        *margin = b.margin[0];
-        return b.label[0];
+        *margin = rgbdgmm::scalar::lane(b.margin, 0);
+        return rgbdgmm::scalar::lane(b.label, 0);
     }
 };
 

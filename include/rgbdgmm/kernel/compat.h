@@ -51,10 +51,12 @@ typedef std::uint16_t rgbdgmm_u16;
  * pixels side by side, one per lane of a lane vector:
  *   rgbdgmm_vf  RGBDGMM_LANES floats      rgbdgmm_vi  RGBDGMM_LANES ints
  * In OpenCL C a work-item is one pixel, so a lane vector is a plain float or
- * int. On the host it is a GCC/Clang vector (vector_size), which the compiler
+ * int, and so it is on the host with one lane. Otherwise on the host it is a
+ * GCC/Clang vector (vector_size), which the compiler
  * maps onto the target's SIMD registers: 4 lanes for SSE2, 8 with AVX, 16
  * with AVX-512F, unless RGBDGMM_LANES is defined beforehand (to 1, 2, 4, 8
- * or 16). Every lane does its own pixel's arithmetic, operation for
+ * or 16; wider than the target's registers works, slowly, and GCC warns
+ * with -Wpsabi). Every lane does its own pixel's arithmetic, operation for
  * operation, so the lane count never changes a result: results and states
  * are the same bytes whatever the width (OpenCL's 1 included, which the
  * cross-check tests compare with the host's).
@@ -101,15 +103,35 @@ typedef int rgbdgmm_vi;
 #if RGBDGMM_LANES != 1 && RGBDGMM_LANES != 2 && RGBDGMM_LANES != 4 && RGBDGMM_LANES != 8 && RGBDGMM_LANES != 16
 #error "rgbdgmm: RGBDGMM_LANES must be 1, 2, 4, 8 or 16"
 #endif
-#if !defined(__GNUC__) && !defined(__clang__)
-#error "rgbdgmm: the host kernels need GCC or Clang vector extensions (vector_size)"
-#endif
 /* Host code whose types or loops depend on the lane count sits in an inline
  * namespace of this name, so translation units compiled for different
  * targets (hence lane counts) can be linked into one program. */
 #define RGBDGMM_LANE_ABI_CAT(a, b) a##b
 #define RGBDGMM_LANE_ABI_NAME(n) RGBDGMM_LANE_ABI_CAT(lanes, n)
 #define RGBDGMM_LANE_ABI RGBDGMM_LANE_ABI_NAME(RGBDGMM_LANES)
+#if RGBDGMM_LANES == 1
+/* One lane: plain scalars, as in OpenCL C (GCC's one-element vectors are
+ * avoided: g++ 12 -O3 was seen to mis-handle them). */
+typedef float rgbdgmm_vf;
+typedef int rgbdgmm_vi;
+#define rgbdgmm_splatf(s) ((float)(s))
+#define rgbdgmm_splati(s) ((int)(s))
+RGBDGMM_INLINE RGBDGMM_HOT int rgbdgmm_any(int mask) { return mask != 0; }
+RGBDGMM_INLINE RGBDGMM_HOT float rgbdgmm_vload(const float* p) { return *p; }
+RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_vstore(float* p, float v) { *p = v; }
+RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_vstore_masked(float* p, int mask, float v)
+{
+    if (mask) *p = v;
+}
+RGBDGMM_INLINE RGBDGMM_HOT int rgbdgmm_vload_u8(const std::uint8_t* p) { return *p; }
+RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_vstore_u8_masked(std::uint8_t* p, int mask, int v)
+{
+    if (mask) *p = (std::uint8_t)v;
+}
+#else
+#if !defined(__GNUC__) && !defined(__clang__)
+#error "rgbdgmm: the host kernels need GCC or Clang vector extensions (vector_size)"
+#endif
 typedef float rgbdgmm_vf __attribute__((vector_size(4 * RGBDGMM_LANES)));
 typedef int rgbdgmm_vi __attribute__((vector_size(4 * RGBDGMM_LANES)));
 typedef std::uint8_t rgbdgmm_vu8 __attribute__((vector_size(RGBDGMM_LANES)));
@@ -120,15 +142,11 @@ typedef std::uint8_t rgbdgmm_vu8 __attribute__((vector_size(RGBDGMM_LANES)));
  * extraction each). */
 RGBDGMM_INLINE RGBDGMM_HOT int rgbdgmm_any(rgbdgmm_vi mask)
 {
-#if RGBDGMM_LANES == 1
-    return mask[0] != 0;
-#else
     std::uint64_t word[RGBDGMM_LANES / 2];
     std::memcpy(word, &mask, sizeof mask);
     std::uint64_t any = 0;
     for (int k = 0; k < RGBDGMM_LANES / 2; ++k) any |= word[k];
     return any != 0;
-#endif
 }
 RGBDGMM_INLINE RGBDGMM_HOT rgbdgmm_vf rgbdgmm_vload(const float* p)
 {
@@ -154,6 +172,7 @@ RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_vstore_u8_masked(std::uint8_t* p, rgbdgm
     const rgbdgmm_vu8 out = __builtin_convertvector(mask ? v : rgbdgmm_vload_u8(p), rgbdgmm_vu8);
     std::memcpy(p, &out, sizeof out);
 }
+#endif /* RGBDGMM_LANES == 1 */
 #endif
 
 RGBDGMM_INLINE RGBDGMM_HOT rgbdgmm_vf rgbdgmm_vminf(rgbdgmm_vf a, rgbdgmm_vf b) { return b < a ? b : a; }

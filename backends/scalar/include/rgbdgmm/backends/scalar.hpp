@@ -30,6 +30,28 @@ using rgbdgmm::load_depth_mm;
 // The mixture stages batch pixels by lanes: see kernel/compat.h's RGBDGMM_LANE_ABI.
 inline namespace RGBDGMM_LANE_ABI {
 
+/// Lane l of a lane vector, read and written (with one lane, the value).
+template <class V>
+auto lane(const V& v, int l)
+{
+    if constexpr (RGBDGMM_LANES == 1) {
+        (void)l;
+        return v;
+    } else {
+        return v[l];
+    }
+}
+template <class V, class T>
+void set_lane(V& v, int l, T value)
+{
+    if constexpr (RGBDGMM_LANES == 1) {
+        (void)l;
+        v = value;
+    } else {
+        v[l] = value;
+    }
+}
+
 /// RGBDGMM_LANES neighbouring pixels of a row as the mixture update takes
 /// them: observations and the lanes that learn, in; labels and margins, out.
 struct LaneBatch {
@@ -68,7 +90,7 @@ void update_lanes(MixtureState& m, int first, int n, const rgbdgmm_mixture_param
         };
         each_plane([&](const float* state, float* lanes) { std::memcpy(lanes, state, bytes); });
         std::memcpy(modes, m.modes_used.data() + first, static_cast<std::size_t>(n));
-        for (int l = n; l < L; ++l) b.update[l] = 0;
+        for (int l = n; l < L; ++l) set_lane(b.update, l, 0);
         rgbdgmm_mixture_update(weight, variance, mean, modes, 0, L, Modes, Channels, b.x, b.update, p, &b.label, &b.margin);
         each_plane([&](float* state, const float* lanes) { std::memcpy(state, lanes, bytes); });
         std::memcpy(m.modes_used.data() + first, modes, static_cast<std::size_t>(n));
@@ -105,13 +127,13 @@ void colour_rows(State& s, const FrameInputs& in, const FrameParams& fp, Result&
                     float mm;
                     obs[3] = load_depth_mm<typename P::depth_layout>(in.depth, x0 + l, y, &mm) ? mm * fp.augmented_depth_scale : 0.0f;
                 }
-                for (int c = 0; c < P::colour_channels; ++c) b.x[c][l] = obs[c];
+                for (int c = 0; c < P::colour_channels; ++c) set_lane(b.x[c], l, obs[c]);
             }
             const int first = y * width + x0;
             update_lanes<P::modes, P::colour_channels>(m, first, n, fp.colour, b);
             for (int l = 0; l < n; ++l) {
-                out.colour_mask.data[first + l] = static_cast<std::uint8_t>(b.label[l]);
-                out.colour_margin.data[first + l] = b.margin[l];
+                out.colour_mask.data[first + l] = static_cast<std::uint8_t>(lane(b.label, l));
+                out.colour_margin.data[first + l] = lane(b.margin, l);
             }
         });
     }
@@ -129,15 +151,15 @@ void depth_rows(State& s, const FrameInputs& in, const FrameParams& fp, Result& 
             LaneBatch b{};
             for (int l = 0; l < n; ++l) {
                 float mm;
-                b.update[l] = load_depth_mm<typename P::depth_layout>(in.depth, x0 + l, y, &mm) ? -1 : 0;
-                b.x[0][l] = mm;
+                set_lane(b.update, l, load_depth_mm<typename P::depth_layout>(in.depth, x0 + l, y, &mm) ? -1 : 0);
+                set_lane(b.x[0], l, mm);
             }
             const int first = y * width + x0;
             update_lanes<P::modes, 1>(m, first, n, fp.depth, b);
             for (int l = 0; l < n; ++l) {
-                const bool reading = b.update[l] != 0;
-                out.depth_mask.data[first + l] = static_cast<std::uint8_t>(reading ? b.label[l] : RGBDGMM_LABEL_BACKGROUND);
-                out.depth_margin.data[first + l] = reading ? b.margin[l] : RGBDGMM_MARGIN_NO_READING;
+                const bool reading = lane(b.update, l) != 0;
+                out.depth_mask.data[first + l] = static_cast<std::uint8_t>(reading ? lane(b.label, l) : RGBDGMM_LABEL_BACKGROUND);
+                out.depth_margin.data[first + l] = reading ? lane(b.margin, l) : RGBDGMM_MARGIN_NO_READING;
             }
         });
     }
