@@ -70,28 +70,11 @@ typedef std::uint16_t rgbdgmm_u16;
  *     constant with rgbdgmm_splatf / rgbdgmm_splati);
  *   - rgbdgmm_any(mask): whether some lane is set, the only way lanes may
  *     steer control flow (all lanes then take the same branch);
- *   - memory through rgbdgmm_vload / rgbdgmm_vstore / rgbdgmm_vstore_masked
- *     and the u8 forms, RGBDGMM_LANES neighbouring values at a time. */
+ *   - memory through rgbdgmm_vload / rgbdgmm_vstore_masked and their u8
+ *     forms, RGBDGMM_LANES neighbouring values at a time. */
 #ifdef __OPENCL_C_VERSION__
 #define RGBDGMM_LANES 1
-typedef float rgbdgmm_vf;
-typedef int rgbdgmm_vi;
-#define rgbdgmm_splatf(s) ((float)(s))
-#define rgbdgmm_splati(s) ((int)(s))
-#define rgbdgmm_any(mask) ((mask) != 0)
-#define rgbdgmm_vload(p) (*(p))
-#define rgbdgmm_vstore(p, v) (*(p) = (v))
-#define rgbdgmm_vstore_masked(p, mask, v) \
-    do {                                   \
-        if (mask) *(p) = (v);              \
-    } while (0)
-#define rgbdgmm_vload_u8(p) ((int)*(p))
-#define rgbdgmm_vstore_u8_masked(p, mask, v) \
-    do {                                      \
-        if (mask) *(p) = (uchar)(v);          \
-    } while (0)
-#else
-#ifndef RGBDGMM_LANES
+#elif !defined(RGBDGMM_LANES)
 #if defined(__AVX512F__)
 #define RGBDGMM_LANES 16
 #elif defined(__AVX__)
@@ -103,31 +86,35 @@ typedef int rgbdgmm_vi;
 #if RGBDGMM_LANES != 1 && RGBDGMM_LANES != 2 && RGBDGMM_LANES != 4 && RGBDGMM_LANES != 8 && RGBDGMM_LANES != 16
 #error "rgbdgmm: RGBDGMM_LANES must be 1, 2, 4, 8 or 16"
 #endif
+
+#ifndef __OPENCL_C_VERSION__
 /* Host code whose types or loops depend on the lane count sits in an inline
  * namespace of this name, so translation units compiled for different
  * targets (hence lane counts) can be linked into one program. */
 #define RGBDGMM_LANE_ABI_CAT(a, b) a##b
 #define RGBDGMM_LANE_ABI_NAME(n) RGBDGMM_LANE_ABI_CAT(lanes, n)
 #define RGBDGMM_LANE_ABI RGBDGMM_LANE_ABI_NAME(RGBDGMM_LANES)
+#endif
+
 #if RGBDGMM_LANES == 1
-/* One lane: plain scalars, as in OpenCL C (GCC's one-element vectors are
- * avoided: g++ 12 -O3 was seen to mis-handle them). */
+/* One lane, OpenCL's work-item or a one-lane host build: plain scalars (on
+ * the host GCC's one-element vectors are avoided: g++ 12 -O3 was seen to
+ * mis-handle them). */
 typedef float rgbdgmm_vf;
 typedef int rgbdgmm_vi;
 #define rgbdgmm_splatf(s) ((float)(s))
 #define rgbdgmm_splati(s) ((int)(s))
-RGBDGMM_INLINE RGBDGMM_HOT int rgbdgmm_any(int mask) { return mask != 0; }
-RGBDGMM_INLINE RGBDGMM_HOT float rgbdgmm_vload(const float* p) { return *p; }
-RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_vstore(float* p, float v) { *p = v; }
-RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_vstore_masked(float* p, int mask, float v)
-{
-    if (mask) *p = v;
-}
-RGBDGMM_INLINE RGBDGMM_HOT int rgbdgmm_vload_u8(const std::uint8_t* p) { return *p; }
-RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_vstore_u8_masked(std::uint8_t* p, int mask, int v)
-{
-    if (mask) *p = (std::uint8_t)v;
-}
+#define rgbdgmm_any(mask) ((mask) != 0)
+#define rgbdgmm_vload(p) (*(p))
+#define rgbdgmm_vstore_masked(p, mask, v) \
+    do {                                   \
+        if (mask) *(p) = (v);              \
+    } while (0)
+#define rgbdgmm_vload_u8(p) ((int)*(p))
+#define rgbdgmm_vstore_u8_masked(p, mask, v) \
+    do {                                      \
+        if (mask) *(p) = (rgbdgmm_u8)(v);     \
+    } while (0)
 #else
 #if !defined(__GNUC__) && !defined(__clang__)
 #error "rgbdgmm: the host kernels need GCC or Clang vector extensions (vector_size)"
@@ -154,11 +141,11 @@ RGBDGMM_INLINE RGBDGMM_HOT rgbdgmm_vf rgbdgmm_vload(const float* p)
     std::memcpy(&v, p, sizeof v);
     return v;
 }
-RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_vstore(float* p, rgbdgmm_vf v) { std::memcpy(p, &v, sizeof v); }
 /* Stores the lanes whose mask is set; the others keep the bytes they hold. */
 RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_vstore_masked(float* p, rgbdgmm_vi mask, rgbdgmm_vf v)
 {
-    rgbdgmm_vstore(p, mask ? v : rgbdgmm_vload(p));
+    const rgbdgmm_vf out = mask ? v : rgbdgmm_vload(p);
+    std::memcpy(p, &out, sizeof out);
 }
 RGBDGMM_INLINE RGBDGMM_HOT rgbdgmm_vi rgbdgmm_vload_u8(const std::uint8_t* p)
 {
@@ -172,7 +159,6 @@ RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_vstore_u8_masked(std::uint8_t* p, rgbdgm
     const rgbdgmm_vu8 out = __builtin_convertvector(mask ? v : rgbdgmm_vload_u8(p), rgbdgmm_vu8);
     std::memcpy(p, &out, sizeof out);
 }
-#endif /* RGBDGMM_LANES == 1 */
 #endif
 
 RGBDGMM_INLINE RGBDGMM_HOT rgbdgmm_vf rgbdgmm_vminf(rgbdgmm_vf a, rgbdgmm_vf b) { return b < a ? b : a; }
