@@ -136,8 +136,9 @@ RGBDGMM_INLINE RGBDGMM_HOT rgbdgmm_vi rgbdgmm_is_shadow(const rgbdgmm_vf* x, int
  * the lanes need, without changing a stored byte:
  *   - a mode's variance and mean are read only while some lane still looks
  *     for its fitting mode; modes after that only age, which needs their
- *     weights alone. A new mode or the shadow test reads the rest first
- *     (`loaded`: slots 0 .. loaded-1 hold their variances and means);
+ *     weights alone. A new mode or the shadow test first reads the rest of
+ *     the slots in use, and the next free one for a new mode (`loaded`:
+ *     slots 0 .. loaded-1 hold their variances and means);
  *   - a variance and a mean are written back only where they changed: a
  *     lane's fitted mode and the slots it bubbled past, or its new mode and
  *     the slots it moved down (lo .. hi), and slots that fell out of use,
