@@ -88,6 +88,28 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_SYSTEM_PROCESSOR MATCHES 
     # -Wno-psabi: GCC notes that 32-byte vectors without AVX pass differently.
     target_compile_options(lane_digest_eight_lanes PRIVATE -march=x86-64 -Wno-psabi)
 endif()
+# And built by Clang, where there is one (PoCL's Debian package brings
+# clang-15): another compiler must not change a byte either.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    find_program(RGBDGMM_CLANGXX NAMES clang++ clang++-15 clang++-14 DOC "Clang for the lane_widths test")
+endif()
+if(RGBDGMM_CLANGXX)
+    set(clang_flags -std=c++17 -O3 -DNDEBUG -ffp-contract=off -Wall -Wextra)
+    if(RGBDGMM_NATIVE)
+        list(APPEND clang_flags -march=native)
+    endif()
+    set(clang_digest ${CMAKE_CURRENT_BINARY_DIR}/lane_digest_clang)
+    add_custom_command(OUTPUT ${clang_digest}
+        COMMAND ${RGBDGMM_CLANGXX} ${clang_flags} -I${PROJECT_SOURCE_DIR}/include
+            -I${PROJECT_SOURCE_DIR}/backends/scalar/include -I${CMAKE_CURRENT_SOURCE_DIR} -isystem ${EIGEN3_INCLUDE_DIR}
+            -MD -MF ${clang_digest}.d ${CMAKE_CURRENT_SOURCE_DIR}/lane_digest.cpp -o ${clang_digest}
+        DEPENDS lane_digest.cpp DEPFILE ${clang_digest}.d
+        COMMENT "Building lane_digest with ${RGBDGMM_CLANGXX}" VERBATIM)
+    add_custom_target(lane_digest_clang ALL DEPENDS ${clang_digest})
+    list(APPEND lane_digests ${clang_digest})
+else()
+    message(STATUS "rgbdgmm: no clang++ found; lane_widths compares GCC builds only")
+endif()
 add_test(NAME lane_widths COMMAND ${CMAKE_COMMAND} "-DPROGRAMS=${lane_digests}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/compile/same_output.cmake)
 

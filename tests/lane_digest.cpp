@@ -1,9 +1,10 @@
 // Prints a digest of every state and every result of the scalar backend over
 // the cross-check scenes (every layout, M = 3 and 5, sizes with partial lane
 // batches), one line per run. tests/CMakeLists.txt builds it for several lane
-// counts (RGBDGMM_LANES) and target ISAs, and the lane_widths test requires
-// all of them to print the same lines: the lane count must never change a
-// byte. On a mismatch the first differing line names the run.
+// counts (RGBDGMM_LANES), target ISAs and compilers, and the lane_widths test
+// requires all of them to print the same lines: neither the lane count nor
+// the compiler may change a byte. On a mismatch the first differing line
+// names the run.
 #include <cstdint>
 #include <cstdio>
 #include <string>
@@ -64,7 +65,12 @@ void run(int w, int h, int frames)
 
 int main()
 {
-    std::printf("# RGBDGMM_LANES = %d\n", RGBDGMM_LANES);
+#ifdef __clang__
+    const char* compiler = "clang " __clang_version__;
+#else
+    const char* compiler = "g++ " __VERSION__;
+#endif
+    std::printf("# RGBDGMM_LANES = %d, %s\n", RGBDGMM_LANES, compiler);
     const int sizes[][2] = {{1, 1}, {7, 3}, {37, 11}};
     for (const auto& size : sizes) {
         auto each = [&](auto tag) { run<typename decltype(tag)::type>(size[0], size[1], 300); };

@@ -252,7 +252,7 @@ RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_mixture_update(RGBDGMM_GLOBAL float* wei
     if (any_creates) {
         const rgbdgmm_vi full = modes == max_modes;
         const rgbdgmm_vi slot = full ? rgbdgmm_splati(max_modes - 1) : modes;
-        modes = creates & (full == 0) ? modes + 1 : modes;
+        modes = (creates & (full == 0)) ? modes + 1 : modes;
         const rgbdgmm_vf var_new = rgbdgmm_vmaxf(rgbdgmm_splatf(p.var_init), rgbdgmm_noise_variance(x[0], p));
         const rgbdgmm_vf w_new = slot == 0 ? rgbdgmm_splatf(1.0f) : rgbdgmm_splatf(p.alpha);
         for (int m = 0; m < loaded; ++m) {
