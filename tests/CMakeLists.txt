@@ -32,6 +32,10 @@ rgbdgmm_add_test(segmenter test_segmenter.cpp)
 rgbdgmm_add_test(segmenter_registration test_segmenter_registration.cpp)
 rgbdgmm_add_test(opencv_agreement test_opencv_agreement.cpp LIBS opencv)
 rgbdgmm_add_test(metrics test_metrics.cpp)
+# A pool whose threads cannot all start must throw, not hang: the timeout
+# turns a hang into a failure.
+rgbdgmm_add_test(worker_pool test_worker_pool.cpp LIBS rgbdgmm::threaded)
+set_tests_properties(worker_pool PROPERTIES TIMEOUT 30)
 if(TARGET rgbdgmm::opencv)
     rgbdgmm_add_test(io test_io.cpp LIBS opencv)
 endif()

@@ -43,6 +43,7 @@
 #include <string>
 #include <thread>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "rgbdgmm/backends/scalar.hpp"
@@ -56,22 +57,37 @@ namespace threaded {
 /// A fixed set of threads that run band jobs; created once, reused for every
 /// frame. run() hands out bands [0, bands) to the workers and the calling
 /// thread, and returns when every band is done.
+///
+/// If a worker cannot be started (the system's thread limit), the pool stops
+/// and joins the ones already running and throws std::runtime_error saying
+/// how many threads were asked for and how many could be started: running
+/// with fewer would hide the shortfall from a caller who chose the count.
 class WorkerPool {
 public:
-    explicit WorkerPool(int threads) : threads_(threads < 1 ? 1 : threads)
+    /// Starts a thread running its argument; replaceable so that tests can
+    /// make the n-th start fail.
+    using ThreadStarter = std::function<std::thread(std::function<void()>)>;
+
+    explicit WorkerPool(int threads) : WorkerPool(threads, [](std::function<void()> f) { return std::thread(std::move(f)); })
+    {
+    }
+    WorkerPool(int threads, const ThreadStarter& start) : threads_(threads < 1 ? 1 : threads)
     {
         workers_.reserve(static_cast<std::size_t>(threads_ - 1));
-        for (int i = 1; i < threads_; ++i) workers_.emplace_back([this] { work(); });
-    }
-    ~WorkerPool()
-    {
-        {
-            std::lock_guard<std::mutex> lock(mutex_);
-            stop_ = true;
+        try {
+            for (int i = 1; i < threads_; ++i) workers_.push_back(start([this] { work(); }));
+        } catch (const std::exception& e) {
+            // Without this the members would be destroyed under the started
+            // threads, which wait on wake_ for ever.
+            const std::size_t started = workers_.size();
+            stop_workers();
+            throw std::runtime_error("rgbdgmm: ThreadedBackend: asked for " + std::to_string(threads_) +
+                                     " threads (the caller and " + std::to_string(threads_ - 1) +
+                                     " workers) but only " + std::to_string(started + 1) +
+                                     " could be started: " + e.what() + "; ask for fewer threads");
         }
-        wake_.notify_all();
-        for (std::thread& t : workers_) t.join();
     }
+    ~WorkerPool() { stop_workers(); }
     WorkerPool(const WorkerPool&) = delete;
     WorkerPool& operator=(const WorkerPool&) = delete;
 
@@ -102,6 +118,15 @@ public:
     }
 
 private:
+    void stop_workers()
+    {
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            stop_ = true;
+        }
+        wake_.notify_all();
+        for (std::thread& t : workers_) t.join();
+    }
     void take_bands(const std::function<void(int)>& job, int bands)
     {
         for (int b = next_.fetch_add(1); b < bands; b = next_.fetch_add(1)) job(b);
