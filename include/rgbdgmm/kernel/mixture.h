@@ -145,6 +145,12 @@ RGBDGMM_INLINE RGBDGMM_HOT rgbdgmm_vi rgbdgmm_is_shadow(const rgbdgmm_vf* x, int
  *     which are zeroed. Every other lane of such a store keeps its bytes.
  * Loops run to the constant max_modes with early exits, so the compiler can
  * unroll them once the row loop has inlined this function. */
+/* Every read of w, var and mu is of a slot below `aged` or `loaded`, which
+ * were written first; GCC cannot see that with one mode and warns. */
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_mixture_update(RGBDGMM_GLOBAL float* weight, RGBDGMM_GLOBAL float* variance,
                                                        RGBDGMM_GLOBAL float* mean, RGBDGMM_GLOBAL rgbdgmm_u8* modes_used,
                                                        int first, int plane, int max_modes, int channels,
@@ -296,6 +302,9 @@ RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_mixture_update(RGBDGMM_GLOBAL float* wei
         rgbdgmm_vstore_u8_masked(modes_used + first, update, modes);
     }
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 /* The background value of a pixel: the weighted mean of its heaviest modes
  * up to the weight share TB (OpenCV's getBackgroundImage). Writes `channels`
