@@ -159,9 +159,16 @@ inline void save_state(const State& s, const std::string& path)
         detail::write_raw(out, &n, 1);
         detail::write_raw(out, s.fusion_counter.data(), n);
         detail::write_raw(out, s.fusion_output.data(), n);
-        if (!out.flush()) throw std::runtime_error("rgbdgmm: failed writing state file " + path);
+        if (!out.flush()) {
+            out.close();
+            std::remove(tmp.c_str());  // a failed save leaves no partial file behind
+            throw std::runtime_error("rgbdgmm: failed writing state file " + path + " (disk full?)");
+        }
     }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("rgbdgmm: cannot rename " + tmp + " to " + path);
+    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+        std::remove(tmp.c_str());
+        throw std::runtime_error("rgbdgmm: cannot rename " + tmp + " to " + path);
+    }
 }
 
 inline State load_state(const std::string& path)
