@@ -49,6 +49,7 @@ struct MarginRule {
     static constexpr float depth_foreground = static_cast<float>(DepthForeground16) / 16.0f;
     static constexpr float depth_veto = static_cast<float>(DepthVeto16) / 16.0f;
     static constexpr float colour_alone = static_cast<float>(ColourAlone16) / 16.0f;
+    static constexpr int counter_limit = 0;  // no memory: the counter stays 0
 
     static int fuse(const rgbdgmm_fusion_input* in, rgbdgmm_fusion_state* state)
     {

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -70,11 +71,38 @@ struct Params {
     double augmentedDepthScale = 255.0 / 8000.0;
 };
 
+/// Upper bounds of the accepted parameters: far beyond any real use, and low
+/// enough that no product the kernels form (Tb * var, sigma_z^2 at 65535 mm,
+/// squared distances of scaled depth) leaves the float range.
+inline constexpr double max_var_threshold = 1e6;  ///< varThreshold, varThresholdGen
+inline constexpr double max_variance = 1e12;      ///< varMin, varInit, varMax
+inline constexpr double max_noise_coefficient = 1.0;
+inline constexpr double max_augmented_depth_scale = 1e3;
+
 namespace detail {
+/// Shortest faithful text of a number (1e+300, not 300 digits).
+inline std::string number_text(double v)
+{
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.9g", v);
+    return buf;
+}
+
 inline void require(bool ok, const std::string& what, const std::string& expected, double got)
 {
     if (!ok)
-        throw std::invalid_argument("rgbdgmm: parameter " + what + " = " + std::to_string(got) + "; expected " + expected);
+        throw std::invalid_argument("rgbdgmm: parameter " + what + " = " + number_text(got) + "; expected " + expected);
+}
+
+/// The kernels read parameters as float: the value must lie in the range both
+/// as given and once rounded to float (1e300 becomes inf, 1e-50 becomes 0).
+/// `open_low`: the low bound itself is excluded.
+inline void require_float_in(double v, double lo, double hi, bool open_low, const std::string& what)
+{
+    const auto in = [&](double x) { return (open_low ? x > lo : x >= lo) && x <= hi; };
+    const std::string range = (open_low ? "(" : "[") + number_text(lo) + ", " + number_text(hi) + "]";
+    require(std::isfinite(v) && in(v) && in(static_cast<double>(static_cast<float>(v))), what,
+            "a value in " + range + " (as a float)", v);
 }
 }  // namespace detail
 
@@ -82,22 +110,23 @@ inline void require(bool ok, const std::string& what, const std::string& expecte
 inline void validate(const MixtureParams& p, const std::string& stream)
 {
     using detail::require;
+    using detail::require_float_in;
     const std::string s = stream + ".";
     require(p.history >= 1, s + "history", ">= 1", p.history);
-    require(std::isfinite(p.varThreshold) && p.varThreshold > 0.0, s + "varThreshold", "a finite value > 0", p.varThreshold);
-    require(std::isfinite(p.varThresholdGen) && p.varThresholdGen > 0.0, s + "varThresholdGen", "a finite value > 0",
-            p.varThresholdGen);
-    require(p.backgroundRatio > 0.0 && p.backgroundRatio <= 1.0, s + "backgroundRatio", "in (0, 1]", p.backgroundRatio);
-    require(std::isfinite(p.varMin) && p.varMin > 0.0, s + "varMin", "a finite value > 0", p.varMin);
-    require(std::isfinite(p.varMax) && p.varMax >= p.varMin, s + "varMax", "finite and >= varMin", p.varMax);
-    require(p.varInit >= p.varMin && p.varInit <= p.varMax, s + "varInit", "between varMin and varMax", p.varInit);
-    require(p.complexityReductionThreshold >= 0.0 && p.complexityReductionThreshold < 1.0,
-            s + "complexityReductionThreshold", "in [0, 1)", p.complexityReductionThreshold);
+    require_float_in(p.varThreshold, 0.0, max_var_threshold, true, s + "varThreshold");
+    require_float_in(p.varThresholdGen, 0.0, max_var_threshold, true, s + "varThresholdGen");
+    require_float_in(p.backgroundRatio, 0.0, 1.0, true, s + "backgroundRatio");
+    require_float_in(p.varMin, 0.0, max_variance, true, s + "varMin");
+    require_float_in(p.varMax, p.varMin, max_variance, false, s + "varMax");
+    require_float_in(p.varInit, p.varMin, p.varMax, false, s + "varInit");
+    // [0, 1): 1 would prune every mode; a value just below 1 rounds to 1.0f.
+    require_float_in(p.complexityReductionThreshold, 0.0, 1.0, false, s + "complexityReductionThreshold");
+    require(static_cast<float>(p.complexityReductionThreshold) < 1.0f, s + "complexityReductionThreshold",
+            "in [0, 1) (as a float)", p.complexityReductionThreshold);
     require(p.shadowValue >= 1 && p.shadowValue <= 254, s + "shadowValue", "1..254 (0 and 255 are the mask's own values)",
             p.shadowValue);
-    require(p.shadowThreshold >= 0.0 && p.shadowThreshold <= 1.0, s + "shadowThreshold", "in [0, 1]", p.shadowThreshold);
-    require(std::isfinite(p.noiseCoefficient) && p.noiseCoefficient >= 0.0, s + "noiseCoefficient",
-            "a finite value >= 0", p.noiseCoefficient);
+    require_float_in(p.shadowThreshold, 0.0, 1.0, false, s + "shadowThreshold");
+    require_float_in(p.noiseCoefficient, 0.0, max_noise_coefficient, false, s + "noiseCoefficient");
 }
 
 inline void validate_learning_rate(double lr)
@@ -111,8 +140,7 @@ inline void validate(const Params& p)
     validate(p.depth, "depth");
     detail::require(!p.depth.detectShadows, "depth.detectShadows", "false (shadows are a colour notion)", 1.0);
     validate_learning_rate(p.learningRate);
-    detail::require(std::isfinite(p.augmentedDepthScale) && p.augmentedDepthScale > 0.0, "augmentedDepthScale",
-                    "a finite value > 0", p.augmentedDepthScale);
+    detail::require_float_in(p.augmentedDepthScale, 0.0, max_augmented_depth_scale, true, "augmentedDepthScale");
 }
 
 /// Everything the per-pixel arithmetic reads for one frame.
@@ -125,11 +153,14 @@ struct FrameParams {
 /// The learning rate of frame number `frame` (1 for the first frame since the
 /// model was empty): `learning_rate` itself when >= 0 and past the first frame,
 /// else MOG2's warm-up 1 / min(2 frame, history).
+/// Frame 0 (the count wrapped) counts as long past the warm-up; 2 * frame is
+/// never formed where it could overflow.
 inline double effective_learning_rate(double learning_rate, std::uint64_t frame, int history)
 {
-    if (learning_rate >= 0.0 && frame > 1) return learning_rate;
-    const double n = static_cast<double>(std::min<std::uint64_t>(2 * frame, static_cast<std::uint64_t>(history)));
-    return 1.0 / n;
+    if (learning_rate >= 0.0 && frame != 1) return learning_rate;
+    const std::uint64_t h = static_cast<std::uint64_t>(std::max(history, 1));
+    const std::uint64_t n = (frame == 0 || frame >= h / 2 + 1) ? h : std::min(2 * frame, h);
+    return 1.0 / static_cast<double>(n);
 }
 
 /// The one place derived values are computed: in double where MOG2 does, then

@@ -12,7 +12,9 @@
 // Fusion: Hysteresis<K> (List 1 of the paper) or a rule of your own: any type
 // with a static `int fuse(const rgbdgmm_fusion_input*, rgbdgmm_fusion_state*)`
 // written in the kernel dialect (kernel/compat.h) and a static `name`; see
-// kernel/fusion.h for what it is given.
+// kernel/fusion.h for what it is given. A rule may declare `static constexpr
+// int counter_limit`: its counter stays in [-limit, limit], which a loaded
+// state must respect (fusion_counter_limit below; 127 when absent).
 //
 // The OpenCL backend compiles a rule from source, so a rule used there also
 // has `static std::string opencl_source()`: kernel-dialect text, compiled
@@ -77,6 +79,7 @@ template <int K>
 struct Hysteresis {
     static_assert(K >= 1 && K <= 127, "rgbdgmm::Hysteresis<K>: K must be between 1 and 127 (the counter is 8-bit)");
     static constexpr int length = K;
+    static constexpr int counter_limit = K;
     static constexpr const char* name = "list1";
     static int fuse(const rgbdgmm_fusion_input* in, rgbdgmm_fusion_state* state)
     {
@@ -87,6 +90,14 @@ struct Hysteresis {
         return "#define RGBDGMM_FUSE(in, state) rgbdgmm_fuse_list1((in), (state), " + std::to_string(K) + ")\n";
     }
 };
+
+/// The range [-value, value] a rule's counter stays in: its `counter_limit`,
+/// or the whole int8 range for a rule that does not declare one.
+template <class Rule, class = void>
+struct fusion_counter_limit : std::integral_constant<int, 127> {};
+template <class Rule>
+struct fusion_counter_limit<Rule, std::void_t<decltype(Rule::counter_limit)>>
+    : std::integral_constant<int, Rule::counter_limit> {};
 
 namespace detail {
 template <class T>

@@ -113,10 +113,9 @@ public:
     /// A model for colour and depth frames of width x height (depth already
     /// registered to the colour camera, or the same camera).
     Segmenter(int width, int height, const Params& params = Params{}, const typename Backend::Options& options = {})
-        : width_(checked_size(width, "width")), height_(checked_size(height, "height")), depth_width_(width_),
+        : width_(checked_size(width, "width")), height_(checked_height(width_, height, "height")), depth_width_(width_),
           depth_height_(height_), params_(checked(params)), engine_(width_, height_, width_, height_, options)
     {
-        check_index_range();
         allocate_result();
     }
 
@@ -127,9 +126,9 @@ public:
               RegistrationOrder order = RegistrationOrder::foreground, const RegistrationOptions& registration = {},
               const typename Backend::Options& options = {})
         : width_(checked_size(calibration.colour.width, "colour width")),
-          height_(checked_size(calibration.colour.height, "colour height")),
+          height_(checked_height(width_, calibration.colour.height, "colour height")),
           depth_width_(checked_size(calibration.depth.width, "depth width")),
-          depth_height_(checked_size(calibration.depth.height, "depth height")), params_(checked(params)),
+          depth_height_(checked_height(depth_width_, calibration.depth.height, "depth height")), params_(checked(params)),
           order_(order), registration_(make_registration(calibration, registration)),
           engine_(width_, height_, registers_foreground() ? depth_width_ : width_,
                   registers_foreground() ? depth_height_ : height_, options)
@@ -143,7 +142,6 @@ public:
             !detail::has_registered_foreground<Engine>::value)
             throw std::invalid_argument(std::string("rgbdgmm: the ") + Backend::name +
                                         " backend cannot register the depth foreground; use RegistrationOrder::raw_depth");
-        check_index_range();
         allocate_result();
         if (registers_foreground()) {
             result_.registered_depth_mask = Plane<std::uint8_t>(width_, height_);
@@ -272,10 +270,13 @@ public:
     {
         State s = engine_.state();
         s.frames_seen = frames_seen_;
+        s.policy = state_policy<P>();
         return s;
     }
 
-    /// Continue from a model saved by state() of any backend.
+    /// Continue from a model saved by state() of any backend. Throws
+    /// std::invalid_argument, the model untouched, for a state of another
+    /// shape or policy or one state_problem() refuses.
     void set_state(const State& s)
     {
         const State expected = registers_foreground()
@@ -284,6 +285,12 @@ public:
         if (!expected.same_shape(s))
             throw std::invalid_argument("rgbdgmm: set_state: the state's shape (modes, channels, sizes) does not match this "
                                         "segmenter's policy and frame size");
+        // A hand-made state records no policy; one from state() or a file does.
+        if (!s.policy.empty() && s.policy != expected.policy)
+            throw std::invalid_argument("rgbdgmm: set_state: the state belongs to policy " + s.policy.describe() +
+                                        "; this segmenter's is " + expected.policy.describe());
+        const std::string problem = state_problem(s, expected.policy.counter_limit);
+        if (!problem.empty()) throw std::invalid_argument("rgbdgmm: set_state: " + problem);
         engine_.set_state(s);
         frames_seen_ = s.frames_seen;
     }
@@ -322,13 +329,18 @@ private:
         validate(p);
         return p;
     }
-    /// Kernel indices are int: the largest plane index must fit.
-    void check_index_range() const
+    /// The height, once it and the frame's size are known to be possible.
+    /// Called from the member initialisers, so that a frame too large is
+    /// refused before anything is allocated. Kernel indices are int: the
+    /// largest plane index must fit.
+    static int checked_height(int width, int height, const char* what)
     {
+        checked_size(height, what);
         const std::int64_t planes = static_cast<std::int64_t>(P::modes) * (RGBDGMM_MAX_CHANNELS + 2);
-        if (static_cast<std::int64_t>(width_) * height_ * planes >= (std::int64_t{1} << 31))
-            throw std::invalid_argument("rgbdgmm: frame of " + std::to_string(width_) + "x" + std::to_string(height_) +
+        if (static_cast<std::int64_t>(width) * height * planes >= (std::int64_t{1} << 31))
+            throw std::invalid_argument("rgbdgmm: frame of " + std::to_string(width) + "x" + std::to_string(height) +
                                         " is too large (the model's planes must have fewer than 2^31 entries)");
+        return height;
     }
     void allocate_result()
     {
