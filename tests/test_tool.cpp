@@ -68,14 +68,15 @@ struct Run {
     std::string out, err;
 };
 
-/// Runs the tool with `args` (already shell-quoted where needed).
-Run tool(const std::string& args)
+/// Runs the tool with `args` (already shell-quoted where needed), after the
+/// shell's NAME=value assignments in `env`, if any.
+Run tool(const std::string& args, const std::string& env = "")
 {
     static int counter = 0;
     const fs::path out = scratch() / ("stdout" + std::to_string(counter) + ".txt");
     const fs::path err = scratch() / ("stderr" + std::to_string(counter) + ".txt");
     ++counter;
-    const std::string cmd = std::string("'") + RGBDGMM_TOOL + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
+    const std::string cmd = env + " '" + RGBDGMM_TOOL + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
     const int raw = std::system(cmd.c_str());
     Run r;
     r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
@@ -114,6 +115,31 @@ fs::path sbm_scene()
         return d;
     }();
     return dir;
+}
+
+/// Whether the tool was built with `backend` (it answers "not built" otherwise).
+bool tool_has_backend(const std::string& backend)
+{
+    const Run r = tool("segment --quiet --frames 1 --no-write --backend " + backend + " --input '" + sbm_scene().string() +
+                       "' --out '" + (scratch() / ("has_" + backend)).string() + "'");
+    return r.err.find("not built into this tool") == std::string::npos;
+}
+
+/// A copy of sbm_scene() in scratch()/name, to be damaged by a test.
+fs::path sbm_copy(const std::string& name)
+{
+    const fs::path d = scratch() / name;
+    fs::remove_all(d);
+    fs::copy(sbm_scene(), d, fs::copy_options::recursive);
+    return d;
+}
+
+/// The input's depth/d%06d.png or input/in%06d.png file of frame n.
+fs::path frame_file(const fs::path& seq, const char* folder, const char* prefix, int n)
+{
+    char name[32];
+    std::snprintf(name, sizeof name, "%s%06d.png", prefix, n);
+    return seq / folder / name;
 }
 
 }  // namespace
@@ -219,10 +245,14 @@ TEST_CASE("tool: segment --no-write times in memory and writes no masks; other b
     REQUIRE(tool("segment --quiet --modality augmented --input '" + in.string() + "' --out '" + a.string() + "'").status == 0);
     const Run th = tool("segment --quiet --modality augmented --backend threaded --input '" + in.string() + "' --out '" +
                         b.string() + "'");
-    if (th.status != 0) {
+    // Only the tool's own "not built" answer excuses a failure: a built
+    // backend that fails is an error.
+    if (th.status == 2 && th.err.find("not built into this tool") != std::string::npos) {
         MESSAGE("threaded backend not built: " << th.err);
         return;
     }
+    INFO(th.err);
+    REQUIRE(th.status == 0);
     for (int n = 0; n < 24; ++n) {
         char name[32];
         std::snprintf(name, sizeof name, "bin%06d.png", n);
@@ -344,4 +374,113 @@ TEST_CASE("tool: a colour-only video is segmented as rgb, numbered from 0; depth
     const Run d = tool("segment --quiet --modality depth --input '" + video.string() + "' --out '" + out.string() + "'");
     CHECK(d.status == 2);
     CHECK(d.err.find("needs depth") != std::string::npos);
+}
+
+TEST_CASE("tool: demo with a built backend that cannot start fails and says so")
+{
+    if (!tool_has_backend("opencl")) {
+        MESSAGE("the tool has no OpenCL backend: nothing to make fail");
+        return;
+    }
+    const fs::path out = scratch() / "demo_no_device";
+    const Run r = tool("demo --width 32 --height 24 --frames 4 --scenes ordinary --mosaics 0 --quiet --out '" +
+                       out.string() + "'", "RGBDGMM_OPENCL_DEVICE=nosuch");
+    CHECK(r.status == 1);
+    CHECK(r.err.find("backend opencl is built in but cannot start") != std::string::npos);
+    CHECK(r.err.find("nosuch") != std::string::npos);
+    const std::string results = read_text(out / "results.json");
+    CHECK(results.find("\"backends_agree\": false") != std::string::npos);
+    CHECK(results.find("\"failed_backends\": [\"opencl") != std::string::npos);
+}
+
+TEST_CASE("tool: --dump-state is checked before the first frame")
+{
+    const fs::path in = sbm_scene();
+    const fs::path out = scratch() / "dump_checked";
+    auto refused = [&](const fs::path& state, const std::string& words) {
+        fs::remove_all(out);
+        const Run r = tool("segment --quiet --input '" + in.string() + "' --out '" + out.string() + "' --dump-state '" +
+                           state.string() + "'");
+        INFO(r.err);
+        CHECK(r.status == 2);
+        CHECK(r.err.find(words) != std::string::npos);
+        CHECK(!fs::exists(out / "bin000000.png"));  // refused before any work
+        CHECK(!fs::exists(out / "timing.json"));
+    };
+    refused(scratch(), "is a folder");
+    refused(scratch() / "no_such_folder" / "state.bin", "does not exist");
+    for (const auto& e : fs::directory_iterator(scratch()))
+        CHECK_MESSAGE(e.path().filename().string().find(".probe") == std::string::npos, e.path());
+}
+
+TEST_CASE("tool: a --dump-state that fails to write loses neither timing nor metrics, and leaves no partial file")
+{
+    const fs::path full("/dev/full");
+    if (!fs::exists(full)) {
+        MESSAGE("no /dev/full here: cannot simulate a full disk");
+        return;
+    }
+    // save_state writes <state>.partial and renames it: a link from there to
+    // /dev/full makes every write fail as on a full disk.
+    const fs::path state = scratch() / "full_disk_state.bin";
+    const fs::path partial = scratch() / "full_disk_state.bin.partial";
+    fs::remove(partial);
+    fs::create_symlink(full, partial);
+    const fs::path out = scratch() / "full_disk";
+    const Run r = tool("segment --quiet --input '" + sbm_scene().string() + "' --out '" + out.string() + "' --dump-state '" +
+                       state.string() + "'");
+    INFO(r.err);
+    CHECK(r.status == 1);
+    CHECK(r.err.find("state file " + state.string()) != std::string::npos);
+    CHECK(fs::is_regular_file(out / "timing.json"));
+    CHECK(fs::is_regular_file(out / "metrics.json"));
+    CHECK(!fs::exists(fs::symlink_status(partial)));
+    CHECK(!fs::exists(state));
+}
+
+TEST_CASE("tool: bad input part-way through is exit 2 like bad input at the start")
+{
+    const std::string rest = "' --quiet --out '" + (scratch() / "bad_late").string() + "'";
+    auto bad = [&](const fs::path& in, const std::string& words, const std::string& extra = "") {
+        const Run r = tool("segment " + extra + " --input '" + in.string() + rest);
+        INFO(r.err);
+        CHECK(r.status == 2);
+        CHECK(lines(r.err) == 1);
+        CHECK(r.err.find(words) != std::string::npos);
+    };
+    const fs::path corrupt = sbm_copy("corrupt_colour");
+    std::ofstream(frame_file(corrupt, "input", "in", 10), std::ios::binary | std::ios::trunc) << "not a png";
+    bad(corrupt, frame_file(corrupt, "input", "in", 10).string());
+    bad(corrupt, "cannot decode", "--no-write");
+
+    const fs::path small = sbm_copy("small_depth");
+    cv::imwrite(frame_file(small, "depth", "d", 10).string(), cv::Mat(24, 32, CV_16UC1, cv::Scalar(1500)));
+    bad(small, "32x24");
+
+    // 8-bit depth among 16-bit files would be scaled by an assumed unit: refused.
+    const fs::path mixed = sbm_copy("mixed_depth");
+    cv::imwrite(frame_file(mixed, "depth", "d", 10).string(), cv::Mat(48, 64, CV_8UC1, cv::Scalar(100)));
+    bad(mixed, "one format");
+
+    // evaluate: a mask that cannot be read.
+    const fs::path masks = scratch() / "bad_masks";
+    REQUIRE(tool("segment --quiet --input '" + sbm_scene().string() + "' --out '" + masks.string() + "'").status == 0);
+    std::ofstream(masks / "bin000012.png", std::ios::binary | std::ios::trunc) << "not a png";
+    const Run e = tool("evaluate --quiet --input '" + sbm_scene().string() + "' --masks '" + masks.string() + "'");
+    INFO(e.err);
+    CHECK(e.status == 2);
+    CHECK(e.err.find("bin000012.png") != std::string::npos);
+}
+
+TEST_CASE("tool: --fusion with a modality that fuses nothing is refused")
+{
+    const std::string seg = "segment --quiet --input '" + sbm_scene().string() + "' --out '" +
+                            (scratch() / "fusion_unused").string() + "' --fusion list1 ";
+    for (const char* modality : {"rgb", "depth", "augmented"}) {
+        const Run r = tool(seg + "--modality " + modality);
+        INFO(r.err);
+        CHECK(r.status == 2);
+        CHECK(r.err.find("--fusion applies to --modality fused only") != std::string::npos);
+    }
+    CHECK(tool(seg + "--modality fused --frames 2").status == 0);
 }

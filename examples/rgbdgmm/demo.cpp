@@ -129,9 +129,11 @@ int run_demo(int argc, char** argv)
     const Clock::time_point start = Clock::now();
     make_dir(o.out);
 
-    // Backends: scalar always; others when they start here.
+    // Backends: every one built in. One that cannot start here (no OpenCL
+    // device, too many threads) is an error, reported at the end: the others
+    // still run, but their agreement says nothing about the missing one.
     std::vector<BackendKind> backends;
-    std::vector<std::string> skipped;
+    std::vector<std::string> failed;
     for (BackendKind b : built_backends()) {
         SegmenterSpec probe;
         probe.backend = b;
@@ -143,7 +145,8 @@ int run_demo(int argc, char** argv)
             backends.push_back(b);
         } catch (const std::exception& e) {
             if (b == BackendKind::scalar) throw;
-            skipped.push_back(std::string(to_string(b)) + " (" + e.what() + ")");
+            failed.push_back(std::string(to_string(b)) + " is built in but cannot start: " + e.what());
+            std::fprintf(stderr, "rgbdgmm: demo: backend %s\n", failed.back().c_str());
         }
     }
     if (!o.quiet) {
@@ -151,7 +154,6 @@ int run_demo(int argc, char** argv)
                     o.height, o.mixtures, default_fusion_name().c_str());
         for (BackendKind b : backends) std::printf(" %s", to_string(b));
         std::printf("\n");
-        for (const std::string& s : skipped) std::printf("  skipped backend %s\n", s.c_str());
         std::fflush(stdout);
     }
 
@@ -365,13 +367,16 @@ int run_demo(int argc, char** argv)
         js << "}";
         md << " |\n";
     }
-    js << "\n  },\n  \"backends_agree\": " << (disagreements.empty() ? "true" : "false") << ",\n  \"disagreements\": [";
+    const bool agree = disagreements.empty() && failed.empty();
+    js << "\n  },\n  \"backends_agree\": " << (agree ? "true" : "false") << ",\n  \"disagreements\": [";
     for (std::size_t i = 0; i < disagreements.size(); ++i) js << (i ? ", " : "") << json_string(disagreements[i]);
+    js << "],\n  \"failed_backends\": [";
+    for (std::size_t i = 0; i < failed.size(); ++i) js << (i ? ", " : "") << json_string(failed[i]);
     js << "]\n}\n";
-    if (nb > 1) {
-        md << "\nBackends agree (masks memcmp-equal on every frame, equal final state): "
-           << (disagreements.empty() ? "yes" : "NO") << "\n";
+    if (nb > 1 || !failed.empty()) {
+        md << "\nBackends agree (masks memcmp-equal on every frame, equal final state): " << (agree ? "yes" : "NO") << "\n";
         for (const std::string& d : disagreements) md << "  - " << d << "\n";
+        for (const std::string& f : failed) md << "  - " << f << "\n";
     } else {
         md << "\nOnly the scalar backend is built: no agreement to check.\n";
     }
@@ -386,7 +391,9 @@ int run_demo(int argc, char** argv)
     std::printf("Tables: %s/results.md, %s/results.json; metrics: %s/<scene>/<modality>/metrics.json\n", o.out.c_str(),
                 o.out.c_str(), o.out.c_str());
     for (const std::string& d : disagreements) std::fprintf(stderr, "rgbdgmm: demo: backends disagree: %s\n", d.c_str());
-    return disagreements.empty() ? 0 : 3;
+    for (const std::string& f : failed) std::fprintf(stderr, "rgbdgmm: demo: backend %s\n", f.c_str());
+    if (!disagreements.empty()) return 3;
+    return failed.empty() ? 0 : 1;
 }
 
 }  // namespace rgbdgmm_tool

@@ -11,6 +11,7 @@
 #include <rgbdgmm/io/writer.hpp>
 
 #include <cstdio>
+#include <optional>
 
 namespace rgbdgmm_tool {
 
@@ -41,7 +42,14 @@ int run_evaluate(int argc, char** argv)
         throw UsageError("evaluate: " + input.string() + " has no ground truth to compare with");
     eval::EvalOptions options;
     options.ground_truth = ground_truth_rule(a.str("ground-truth", "auto"), *seq);
-    const eval::SequenceEvaluator ev = io::evaluate_mask_folder(*seq, masks, options);
+    // A frame or mask that cannot be read is bad input (exit 2), as at opening.
+    std::optional<eval::SequenceEvaluator> scored;
+    try {
+        scored.emplace(io::evaluate_mask_folder(*seq, masks, options));
+    } catch (const std::exception& e) {
+        throw UsageError(std::string("evaluate: ") + e.what());
+    }
+    const eval::SequenceEvaluator& ev = *scored;
     make_dir(out);
     Series s{"masks", series_colour(2), {}};
     for (const eval::FrameResult& f : ev.frames()) s.points.emplace_back(f.frame, eval::ratios(f.counts).f1);

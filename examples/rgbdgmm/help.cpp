@@ -15,7 +15,8 @@ const char* main_help()
            "  params     print the --params file format with the default values\n"
            "             (params --check FILE: read FILE and print what it amounts to)\n"
            "\n"
-           "Exit status: 0 done, 1 failed, 2 bad command line or input, 3 backends disagree (demo).\n";
+           "Exit status: 0 done, 1 failed (demo: also a backend built in that cannot start), 2 bad\n"
+           "command line or input (wherever in the input it is found), 3 backends disagree (demo).\n";
 }
 
 const char* demo_help()
@@ -27,7 +28,8 @@ const char* demo_help()
            "every backend built in, for the modalities RGB, D, RGB&D (fused with the default rule and,\n"
            "for comparison, with List 1) and RGB+D (one 4-channel mixture). Checks that the backends'\n"
            "masks are byte-equal on every frame and their final states equal (exit 3 if not), and\n"
-           "prints F1 per scene and modality and frames/s per backend.\n"
+           "prints F1 per scene and modality and frames/s per backend. A backend built in that cannot\n"
+           "start (e.g. no OpenCL device) is an error: the others run, then exit 1.\n"
            "\n"
            "  --out DIR        output folder (default rgbdgmm-demo)\n"
            "  --width/--height frame size (default 320x240)\n"
@@ -42,8 +44,8 @@ const char* demo_help()
            "  --quiet          print only the final tables\n"
            "\n"
            "Writes DIR/results.md and DIR/results.json (schema rgbdgmm.demo/1: scenes[].f1.<modality>,\n"
-           "fps.<backend>.<modality>, backends_agree, disagreements), and per scene DIR/<scene>/f1.png,\n"
-           "DIR/<scene>/mosaic%06d.png and DIR/<scene>/<modality>/metrics.{json,csv}.\n"
+           "fps.<backend>.<modality>, backends_agree, disagreements, failed_backends), and per scene\n"
+           "DIR/<scene>/f1.png, DIR/<scene>/mosaic%06d.png and DIR/<scene>/<modality>/metrics.{json,csv}.\n"
            "F1 counts frames from the scene's warm-up on (CDnet's temporal ROI) inside its ROI.\n";
 }
 
@@ -63,7 +65,8 @@ const char* segment_help()
            "                   input has depth, rgb otherwise) or augmented (one 4-channel B,G,R,D mixture)\n"
            "  --mixtures 3|5   Gaussians per pixel (default 5)\n"
            "  --fusion NAME    fusion rule of --modality fused: list1 (List 1 of the paper, K = 3),\n"
-           "                   veto, margin (rgbdgmm/fusion.hpp; default margin, the best there)\n"
+           "                   veto, margin (rgbdgmm/fusion.hpp; default margin, the best there);\n"
+           "                   refused with any other modality\n"
            "  --calibration F  calibration YAML (rgbdgmm/opencv/calibration.hpp) relating the depth\n"
            "                   camera to the colour camera: depth is registered into the colour frame\n"
            "                   (its foreground for fused, the raw depth for augmented); without it\n"
@@ -82,7 +85,9 @@ const char* segment_help()
            "                   varMax, complexityReductionThreshold, detectShadows, shadowValue,\n"
            "                   shadowThreshold, noiseCoefficient ('rgbdgmm params' prints them all)\n"
            "  --frames N       the first N frames only\n"
-           "  --dump-state F   the model after the last frame, rgbdgmm::save_state's binary format\n"
+           "  --dump-state F   the model after the last frame, rgbdgmm::save_state's binary format;\n"
+           "                   F is checked before the first frame (a folder or an unwritable place\n"
+           "                   is refused) and written after everything else\n"
            "  --mosaics EVERY  DIR/mosaics/mosaic%06d.png for every EVERY-th frame (default 0 = none)\n"
            "  --video FILE     an MJPG .avi of every frame's mosaic\n"
            "  --threads N      threaded backend's threads (default: all)\n"
@@ -91,8 +96,9 @@ const char* segment_help()
            "  --no-write       read every frame first, write no masks (timing without disk)\n"
            "  --quiet          no progress bar, no summary\n"
            "\n"
-           "Always writes DIR/timing.json, last: {\"backend\", \"modality\", \"fusion\", \"mixtures\", \"width\",\n"
-           "\"height\", \"frames\", \"seconds\", \"fps\"}, seconds = segmentation only (no I/O).\n"
+           "Always writes DIR/timing.json, after the masks and metrics: {\"backend\", \"modality\",\n"
+           "\"fusion\", \"mixtures\", \"width\", \"height\", \"frames\", \"seconds\", \"fps\"}, seconds =\n"
+           "segmentation only (no I/O).\n"
            "With ground truth also DIR/metrics.json, DIR/metrics.csv (see 'rgbdgmm help evaluate')\n"
            "and DIR/f1.png (per-frame F1; in fused mode of RGB, D and RGB&D).\n";
 }

@@ -15,8 +15,11 @@
 #include <rgbdgmm/opencv/calibration.hpp>
 #include <rgbdgmm/state.hpp>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdio>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -35,7 +38,7 @@ struct SegmentOptions {
     std::string calibration, params_file, dump_state, video;
     int mosaic_every = 0;
     bool no_write = false, quiet = false;
-    bool modality_given = false;
+    bool modality_given = false, fusion_given = false;
     std::string ground_truth = "auto";
 };
 
@@ -60,6 +63,7 @@ SegmentOptions parse(int argc, char** argv)
     if (std::find(counts.begin(), counts.end(), o.spec.mixtures) == counts.end())
         throw UsageError("segment: --mixtures " + std::to_string(o.spec.mixtures) + ": this tool is built for 3 or 5");
     o.spec.fusion = a.str("fusion", default_fusion_name());
+    o.fusion_given = a.has("fusion");
     const std::vector<std::string> rules = fusion_names();
     if (std::find(rules.begin(), rules.end(), o.spec.fusion) == rules.end()) {
         std::string names;
@@ -105,6 +109,39 @@ rgbdgmm::Calibration load_calibration(const std::string& path, const io::Sequenc
     return c;
 }
 
+/// Refuses a --dump-state path that cannot be written before any work is
+/// done: a folder or device, a missing folder, or one where no file can be
+/// created (checked by creating and removing a probe next to it).
+void check_dump_path(const fs::path& path)
+{
+    const std::string what = "segment: --dump-state " + path.string() + ": ";
+    std::error_code ec;
+    const fs::file_status st = fs::status(path, ec);
+    if (fs::is_directory(st)) throw UsageError(what + "is a folder; expected a file name");
+    if (fs::exists(st) && !fs::is_regular_file(st)) throw UsageError(what + "exists and is not a regular file");
+    const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
+    if (!fs::is_directory(dir, ec)) throw UsageError(what + "folder " + dir.string() + " does not exist");
+    fs::path probe = path;
+    probe += ".probe" + std::to_string(::getpid());
+    bool ok;
+    {
+        std::ofstream f(probe, std::ios::binary);
+        ok = f && f.put('\0') && f.flush();
+    }
+    fs::remove(probe, ec);
+    if (!ok) throw UsageError(what + "cannot create a file in " + dir.string());
+}
+
+/// Frame i; a frame that cannot be read is bad input (exit 2) wherever it is.
+io::FrameData read_frame(io::Sequence& seq, int i)
+{
+    try {
+        return seq.read(i);
+    } catch (const std::exception& e) {
+        throw UsageError(std::string("segment: ") + e.what());
+    }
+}
+
 struct F1Track {
     std::optional<eval::SequenceEvaluator> ev;
     Series series;
@@ -136,6 +173,11 @@ int run_segment(int argc, char** argv)
     if (needs_depth(o.spec.modality) && !seq->has_depth())
         throw UsageError("segment: --modality " + std::string(to_string(o.spec.modality)) + " needs depth, and " +
                          o.input.string() + " (" + seq->kind() + ") has none; use --modality rgb");
+    if (o.fusion_given && o.spec.modality != Modality::fused)
+        throw UsageError("segment: --fusion applies to --modality fused only, and the modality is " +
+                         std::string(to_string(o.spec.modality)) +
+                         (o.modality_given ? "" : " (the input has no depth)") + "; drop --fusion or use --modality fused");
+    if (!o.dump_state.empty()) check_dump_path(o.dump_state);
     if (!o.calibration.empty()) o.spec.calibration = load_calibration(o.calibration, *seq);
 
     const int frames = o.max_frames > 0 ? std::min(o.max_frames, seq->frame_count()) : seq->frame_count();
@@ -204,7 +246,7 @@ int run_segment(int argc, char** argv)
         // Everything in memory first, so the timed loop touches no disk.
         std::vector<io::FrameData> all;
         all.reserve(static_cast<std::size_t>(frames));
-        for (int i = 0; i < frames; ++i) all.push_back(seq->read(i));
+        for (int i = 0; i < frames; ++i) all.push_back(read_frame(*seq, i));
         for (int i = 0; i < frames; ++i) {
             const Clock::time_point t0 = Clock::now();
             const rgbdgmm::Result& r = seg->apply(all[static_cast<std::size_t>(i)].colour,
@@ -216,7 +258,7 @@ int run_segment(int argc, char** argv)
         }
     } else {
         for (int i = 0; i < frames; ++i) {
-            const io::FrameData f = seq->read(i);
+            const io::FrameData f = read_frame(*seq, i);
             const Clock::time_point t0 = Clock::now();
             const rgbdgmm::Result& r = seg->apply(f.colour, f.depth);
             seconds += seconds_since(t0);
@@ -229,11 +271,6 @@ int run_segment(int argc, char** argv)
     progress.finish();
     if (video) video->close();
 
-    if (!o.dump_state.empty()) {
-        const fs::path tmp = o.dump_state + ".part";
-        rgbdgmm::save_state(seg->state(), tmp.string());
-        fs::rename(tmp, o.dump_state);
-    }
     if (with_gt) {
         std::vector<Series> series;
         for (const F1Track& t : tracks) series.push_back(t.series);
@@ -250,6 +287,9 @@ int run_segment(int argc, char** argv)
     t.frames = frames;
     t.seconds = seconds;
     write_timing(o.out / "timing.json", t);
+    // Last, so that a failed save (a full disk) loses none of the above;
+    // save_state writes through a temporary file it removes on failure.
+    if (!o.dump_state.empty()) rgbdgmm::save_state(seg->state(), o.dump_state);
 
     if (!o.quiet) {
         std::printf("%s: %d frames %dx%d, %s, segmentation %.3f s = %.1f frames/s\n", o.input.string().c_str(), frames,
@@ -265,6 +305,7 @@ int run_segment(int argc, char** argv)
         if (o.mosaic_every > 0) std::printf("  mosaics: %s/\n", mosaic_dir.c_str());
         if (video) std::printf("  video: %s\n", o.video.c_str());
         std::printf("  timing: %s\n", (o.out / "timing.json").c_str());
+        if (!o.dump_state.empty()) std::printf("  state: %s\n", o.dump_state.c_str());
     }
     return 0;
 }

@@ -43,7 +43,8 @@
 //
 // Errors: std::runtime_error whose message names the path, what was wrong and
 // what was expected - missing folder or file, unreadable image, sizes that
-// differ between frames or between colour and depth (unless allowed), depth and
+// differ between frames or between colour and depth (unless allowed), 8-bit and
+// 16-bit depth files mixed in one sequence, depth and
 // input counts that differ, wrong bit depth or channel count, a ground-truth
 // frame with no input frame, a malformed temporalROI.txt. open_*() checks the
 // file listing and decodes the first frame; read(i) checks frame i as it loads it.
@@ -424,7 +425,9 @@ public:
         const FrameFiles& f0 = files_.front();
         size_ = detail::to_colour(detail::imread_checked(f0.colour, "colour"), f0.colour).size();
         if (has_depth_) {
-            depth_size_ = detail::to_depth(detail::imread_checked(f0.depth, "depth"), f0.depth, options_).size();
+            const cv::Mat raw = detail::imread_checked(f0.depth, "depth");
+            depth_file_type_ = raw.depth();
+            depth_size_ = detail::to_depth(raw, f0.depth, options_).size();
             check_depth_size(depth_size_, f0.depth);
         }
         if (!roi_file.empty()) {
@@ -454,7 +457,15 @@ public:
                          ", but the sequence's colour frames are " + detail::size_text(size_) + " (" +
                          files_.front().colour.string() + ")");
         if (has_depth_) {
-            d.depth = detail::to_depth(detail::imread_checked(f.depth, "depth"), f.depth, options_);
+            const cv::Mat raw = detail::imread_checked(f.depth, "depth");
+            // 8-bit depth is scaled by depth_mm_per_8bit_unit and 16-bit is
+            // taken as millimetres: a mix of the two is almost surely a mistake.
+            if (raw.depth() != depth_file_type_)
+                detail::fail("depth frame " + f.depth.string() + " is " + detail::type_text(raw) +
+                             ", but the sequence's first depth frame " + files_.front().depth.string() + " is " +
+                             (depth_file_type_ == CV_8U ? "8-bit" : "16-bit") +
+                             "; expected every depth frame in one format (all 16-bit millimetres or all 8-bit)");
+            d.depth = detail::to_depth(raw, f.depth, options_);
             if (d.depth.size() != depth_size_)
                 detail::fail("depth frame " + f.depth.string() + " is " + detail::size_text(d.depth.size()) +
                              ", but the sequence's depth frames are " + detail::size_text(depth_size_) + " (" +
@@ -483,6 +494,7 @@ private:
     std::string kind_;
     std::vector<FrameFiles> files_;
     ReadOptions options_;
+    int depth_file_type_ = -1;  ///< CV_8U or CV_16U, as the first depth file is stored
 };
 
 namespace detail {
