@@ -64,6 +64,12 @@ rgbdgmm_add_test(registration test_registration.cpp)
 if(TARGET rgbdgmm::opencv)
     rgbdgmm_add_test(calibration_yaml test_calibration_yaml.cpp LIBS opencv)
 endif()
+# Integers in cv::FileStorage files: the tool's --params reader is compiled in.
+if(TARGET rgbdgmm::opencv)
+    rgbdgmm_add_test(robustness_yaml test_robustness_yaml.cpp ${PROJECT_SOURCE_DIR}/examples/rgbdgmm/params_file.cpp
+        LIBS opencv)
+    target_include_directories(test_robustness_yaml PRIVATE ${PROJECT_SOURCE_DIR}/examples/rgbdgmm)
+endif()
 
 # Backend cross-checks (threaded, and OpenCL where the target exists): every
 # frame's state and masks against the scalar backend, byte for byte.

@@ -3,11 +3,14 @@
 #include "cli.hpp"
 
 #include <rgbdgmm/eval/metrics.hpp>
+#include <rgbdgmm/opencv/calibration.hpp>
 
 #include <opencv2/core.hpp>
 
+#include <climits>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 
 namespace rgbdgmm_tool {
@@ -25,10 +28,28 @@ double number(const cv::FileNode& n, const std::string& path, const std::string&
     return static_cast<double>(n);
 }
 
+/// The allowed range of an integer key (its name without the stream); none
+/// for the other keys.
+struct IntRange {
+    int lo, hi;
+    std::string text() const { return "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]"; }
+};
+std::optional<IntRange> integer_range(const std::string& name)
+{
+    if (name == "history") return IntRange{1, INT_MAX};
+    if (name == "shadowValue") return IntRange{1, 254};
+    return std::nullopt;
+}
+
+/// A whole number in its key's range, checked as a double before it becomes
+/// an int (history: 1e20 must not wrap). Literals beyond int's range never
+/// get here: read_params_file refuses them from the text first.
 int integer(const cv::FileNode& n, const std::string& path, const std::string& key)
 {
     const double v = number(n, path, key);
-    if (!n.isInt() && v != std::floor(v)) bad(path, key + " must be a whole number");
+    const IntRange r = *integer_range(n.name());
+    if (!(v == std::floor(v) && v >= r.lo && v <= r.hi))
+        bad(path, key + " = " + rgbdgmm::detail::number_text(v) + "; expected a whole number in " + r.text());
     return static_cast<int>(v);
 }
 
@@ -75,6 +96,10 @@ rgbdgmm::Params read_params_file(const std::string& path)
 {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) bad(path, "no such file");
+    if (const auto wrapped = rgbdgmm::detail::misread_integer(rgbdgmm::detail::file_text(path))) {
+        const std::optional<IntRange> r = integer_range(wrapped->key);
+        bad(path, rgbdgmm::detail::misread_message(*wrapped, r ? r->text() : ""));
+    }
     rgbdgmm::Params p;
     try {
         cv::FileStorage fs(path, cv::FileStorage::READ);

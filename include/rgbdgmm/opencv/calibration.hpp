@@ -28,7 +28,8 @@
 //      data: [ tx, ty, tz ]
 //
 // Errors: std::runtime_error for a file that cannot be opened or parsed, a
-// missing field, or a field of the wrong type/shape; std::invalid_argument
+// missing field, a field of the wrong type/shape, or an integer literal that
+// cv::FileStorage would misread (see misread_integer); std::invalid_argument
 // for well-formed values that fail rgbdgmm::validate (say a negative focal
 // length). Every message names the file and the field.
 #pragma once
@@ -37,12 +38,131 @@
 
 #include <opencv2/core.hpp>
 
+#include <cctype>
+#include <cstring>
+#include <fstream>
+#include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
 namespace rgbdgmm {
 
 namespace detail {
+
+/// An integer literal cv::FileStorage reads as another number.
+struct MisreadInteger {
+    int line = 0;         ///< 1-based
+    std::string key;      ///< the key it is the value of, "" where none is on its line
+    std::string literal;  ///< as written
+    bool octal = false;   ///< within int's range, but a leading 0 makes it octal
+};
+
+inline bool fs_separator(char c) { return c != '\0' && (std::isspace(static_cast<unsigned char>(c)) || std::strchr(",:[]{}<>#", c)); }
+
+/// The key a value at `pos` belongs to, from its line: the XML tag open
+/// before it, else the name before the last ':' (YAML, JSON).
+inline std::string fs_key_before(const std::string& text, std::size_t line_start, std::size_t pos)
+{
+    const std::string line = text.substr(line_start, pos - line_start);
+    const std::size_t lt = line.rfind('<');
+    if (lt != std::string::npos && lt + 1 < line.size() && line[lt + 1] != '/') {
+        std::size_t end = lt + 1;
+        while (end < line.size() && line[end] != '>' && !std::isspace(static_cast<unsigned char>(line[end]))) ++end;
+        return line.substr(lt + 1, end - lt - 1);
+    }
+    const std::size_t colon = line.rfind(':');
+    if (colon == std::string::npos) return "";
+    const std::size_t open = line.find_last_of(",{[", colon);
+    std::string key = line.substr(open == std::string::npos ? 0 : open + 1, colon - (open == std::string::npos ? 0 : open + 1));
+    const std::size_t a = key.find_first_not_of(" \t\"'-"), b = key.find_last_not_of(" \t\"'");
+    return a == std::string::npos ? "" : key.substr(a, b - a + 1);
+}
+
+/// Whether cv::FileStorage reads token `t` as another integer: it keeps
+/// integers as int, wrapping larger literals (4294967796 reads as 500,
+/// 0x1FFFFFFFF as -1), and reads a leading 0 as octal (0500 is 320).
+inline std::optional<bool> fs_misread(const std::string& t)
+{
+    const std::size_t k = (t[0] == '+' || t[0] == '-') ? 1 : 0;
+    const bool negative = t[0] == '-';
+    const bool hex = t.size() > k + 2 && t[k] == '0' && (t[k + 1] == 'x' || t[k + 1] == 'X');
+    const std::size_t first = hex ? k + 2 : k;
+    if (first >= t.size()) return std::nullopt;
+    for (std::size_t i = first; i < t.size(); ++i)
+        if (!(hex ? std::isxdigit(static_cast<unsigned char>(t[i])) : std::isdigit(static_cast<unsigned char>(t[i]))))
+            return std::nullopt;
+    const std::size_t nonzero = std::min(t.find_first_not_of('0', first), t.size());
+    const std::string digits = t.substr(nonzero);
+    const std::uint64_t limit = negative ? 2147483648u : 2147483647u;
+    if (digits.size() > (hex ? 8u : 10u) || std::stoull("0" + digits, nullptr, hex ? 16 : 10) > limit) return false;
+    if (!hex && nonzero > first && digits.find_first_of("89") == std::string::npos &&
+        std::stoull("0" + digits, nullptr, 8) != std::stoull("0" + digits, nullptr, 10))
+        return true;
+    return std::nullopt;
+}
+
+/// The first integer literal in a cv::FileStorage text (YAML, JSON or XML)
+/// that would be read as another number, outside quotes and comments.
+inline std::optional<MisreadInteger> misread_integer(const std::string& text)
+{
+    int line = 1;
+    std::size_t line_start = 0;
+    const auto skip_to = [&](std::size_t end, std::size_t from) {
+        for (std::size_t j = from; j < end && j < text.size(); ++j)
+            if (text[j] == '\n') {
+                ++line;
+                line_start = j + 1;
+            }
+        return std::min(end, text.size());
+    };
+    for (std::size_t i = 0; i < text.size();) {
+        const char c = text[i];
+        if (c == '"' || c == '\'') {
+            std::size_t end = i + 1;
+            while (end < text.size() && text[end] != c) end += (c == '"' && text[end] == '\\') ? 2 : 1;
+            i = skip_to(end + 1, i);
+        } else if (c == '#' && (i == line_start || std::isspace(static_cast<unsigned char>(text[i - 1])))) {
+            i = skip_to(text.find('\n', i), i);
+        } else if (text.compare(i, 4, "<!--") == 0) {
+            const std::size_t end = text.find("-->", i);
+            i = skip_to(end == std::string::npos ? text.size() : end + 3, i);
+        } else if (fs_separator(c)) {
+            i = skip_to(i + 1, i);
+        } else {
+            std::size_t end = i;
+            while (end < text.size() && !fs_separator(text[end])) ++end;
+            const std::string token = text.substr(i, end - i);
+            if (const std::optional<bool> octal = fs_misread(token))
+                return MisreadInteger{line, fs_key_before(text, line_start, i), token, *octal};
+            i = end;
+        }
+    }
+    return std::nullopt;
+}
+
+/// What is wrong with a misread literal, for a message; `range` is the
+/// key's allowed range where it is an integer key, else "".
+inline std::string misread_message(const MisreadInteger& m, const std::string& range)
+{
+    std::string what = (m.key.empty() ? std::string("a value") : "'" + m.key + "'") + " on line " +
+                       std::to_string(m.line) + " = " + m.literal;
+    if (m.octal) return what + ": a leading 0 makes cv::FileStorage read it as octal; write it without one";
+    if (!range.empty()) return what + " is out of range: expected an integer in " + range;
+    return what + " is beyond the integers cv::FileStorage holds ([-2147483648, 2147483647]); write a real "
+                  "value with a decimal point";
+}
+
+/// The text of a cv::FileStorage file, for misread_integer; empty for a
+/// compressed one (".gz"), which only OpenCV can read.
+inline std::string file_text(const std::string& path)
+{
+    if (path.size() >= 3 && path.compare(path.size() - 3, 3, ".gz") == 0) return "";
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream os;
+    os << in.rdbuf();
+    return os.str();
+}
 
 struct YamlReader {
     const std::string& path;
@@ -154,6 +274,12 @@ inline Calibration read_calibration(const std::string& path)
     const detail::YamlReader r{path};
     const cv::FileNode root = fs.root();
     if (!root.isMap()) throw std::runtime_error("rgbdgmm: calibration file '" + path + "' has no top-level mapping");
+
+    if (const std::optional<detail::MisreadInteger> bad = detail::misread_integer(detail::file_text(path))) {
+        const bool side = bad->key == "width" || bad->key == "height";
+        throw std::runtime_error("rgbdgmm: calibration file '" + path + "': " +
+                                 detail::misread_message(*bad, side ? "[1, " + std::to_string(max_image_side) + "]" : ""));
+    }
 
     Calibration c;
     c.depth = r.intrinsics(r.require(root, "", "depth"), "depth");
