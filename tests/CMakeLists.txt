@@ -31,6 +31,9 @@ rgbdgmm_add_test(fusion test_fusion.cpp)
 rgbdgmm_add_test(segmenter test_segmenter.cpp)
 rgbdgmm_add_test(segmenter_registration test_segmenter_registration.cpp)
 rgbdgmm_add_test(opencv_agreement test_opencv_agreement.cpp LIBS opencv)
+rgbdgmm_add_test(opencv_agreement_wallflower test_opencv_agreement_wallflower.cpp LIBS opencv)
+# Exit 77 = the clip is absent: SKIP, not a pass.
+set_tests_properties(opencv_agreement opencv_agreement_wallflower PROPERTIES SKIP_RETURN_CODE 77)
 rgbdgmm_add_test(metrics test_metrics.cpp)
 # A pool whose threads cannot all start must throw, not hang: the timeout
 # turns a hang into a failure.

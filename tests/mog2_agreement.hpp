@@ -1,0 +1,101 @@
+// The colour mixture against OpenCV's own cv::BackgroundSubtractorMOG2 on a
+// real clip, both with MOG2's defaults (shadows on) and with shadows off:
+// every mask byte of every frame, and getBackgroundImage() against
+// background_colour(), must be equal. A clip that is absent ends the program
+// with exit code 77, which ctest reports as SKIP (tests/CMakeLists.txt).
+#pragma once
+
+#include <doctest/doctest.h>
+
+#include <opencv2/core.hpp>
+#include <opencv2/video/background_segm.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "rgbdgmm/opencv.hpp"
+#include "rgbdgmm/rgbdgmm.hpp"
+
+namespace mog2 {
+
+inline bool exists(const std::string& path) { return std::ifstream(path).good(); }
+
+/// The first of `paths` that exists; none: says so and exits 77 (SKIP).
+inline std::string find_or_skip(const std::vector<std::string>& paths, const char* what)
+{
+    for (const std::string& p : paths)
+        if (exists(p)) return p;
+    std::string tried;
+    for (const std::string& p : paths) tried += "\n  " + p;
+    std::printf("SKIP: %s not found; looked for:%s\n", what, tried.c_str());
+    std::fflush(stdout);
+    std::exit(77);
+}
+
+/// Where the first mismatch of two same-sized images lies, or "" if none.
+inline std::string first_difference(const cv::Mat& ours, const cv::Mat& theirs)
+{
+    if (ours.size() != theirs.size() || ours.type() != theirs.type())
+        return "type or size differ: ours " + std::to_string(ours.cols) + "x" + std::to_string(ours.rows) + " type " +
+               std::to_string(ours.type()) + ", theirs " + std::to_string(theirs.cols) + "x" +
+               std::to_string(theirs.rows) + " type " + std::to_string(theirs.type());
+    const std::size_t row_bytes = ours.cols * ours.elemSize();
+    for (int y = 0; y < ours.rows; ++y)
+        for (std::size_t b = 0; b < row_bytes && std::memcmp(ours.ptr(y), theirs.ptr(y), row_bytes) != 0; ++b)
+            if (ours.ptr(y)[b] != theirs.ptr(y)[b])
+                return "pixel (" + std::to_string(b / ours.elemSize()) + ", " + std::to_string(y) + ") byte " +
+                       std::to_string(b % ours.elemSize()) + ": ours " + std::to_string(ours.ptr(y)[b]) + ", theirs " +
+                       std::to_string(theirs.ptr(y)[b]);
+    return {};
+}
+
+/// Runs both subtractors over every frame `next` gives (false = no more) and
+/// requires equal masks on every frame and equal background images every
+/// `background_every` frames and after the last. Returns the frame count.
+inline int require_identical(const std::function<bool(cv::Mat&)>& next, bool shadows, int background_every,
+                             const char* name)
+{
+    using P = rgbdgmm::Policy<rgbdgmm::Mixtures<5>, rgbdgmm::ColourBgr8, rgbdgmm::NoDepth>;
+    cv::Ptr<cv::BackgroundSubtractorMOG2> theirs = cv::createBackgroundSubtractorMOG2();  // MOG2's defaults
+    theirs->setDetectShadows(shadows);
+    rgbdgmm::Params params;  // the same defaults, by name
+    params.colour.detectShadows = shadows;
+    std::unique_ptr<rgbdgmm::Segmenter<P, rgbdgmm::ScalarBackend>> ours;
+    cv::Mat frame, their_mask, their_background;
+    long foreground = 0, shadow = 0;
+    int n = 0;
+    auto compare_backgrounds = [&] {
+        theirs->getBackgroundImage(their_background);
+        const std::string diff = first_difference(rgbdgmm::to_mat(ours->background_colour()), their_background);
+        INFO(name << (shadows ? ", shadows on" : ", shadows off") << ", background after frame " << n - 1 << ": " << diff);
+        REQUIRE(diff.empty());
+    };
+    for (; next(frame); ++n) {
+        if (!ours) ours = std::make_unique<rgbdgmm::Segmenter<P, rgbdgmm::ScalarBackend>>(frame.cols, frame.rows, params);
+        theirs->apply(frame, their_mask);
+        const cv::Mat mask = rgbdgmm::to_mat(ours->apply(rgbdgmm::view(frame)).fused_mask);
+        const std::string diff = first_difference(mask, their_mask);
+        INFO(name << (shadows ? ", shadows on" : ", shadows off") << ", mask of frame " << n << ": " << diff);
+        REQUIRE(diff.empty());
+        foreground += cv::countNonZero(their_mask == 255);
+        shadow += cv::countNonZero(their_mask == 127);
+        if ((n + 1) % background_every == 0) compare_backgrounds();
+    }
+    REQUIRE(n > 0);
+    if (n % background_every != 0) compare_backgrounds();
+    std::printf("OpenCV MOG2 on %s, shadows %s: %d frames, masks and background images identical "
+                "(%ld foreground, %ld shadow pixels)\n",
+                name, shadows ? "on" : "off", n, foreground, shadow);
+    // A clip where nothing moves would agree trivially.
+    CHECK(foreground > 0);
+    if (shadows) CHECK(shadow > 0);
+    return n;
+}
+
+}  // namespace mog2
