@@ -9,6 +9,7 @@ option(RGBDGMM_BUILD_EXAMPLES "Build the examples and the rgbdgmm tool" ${PROJEC
 option(RGBDGMM_BUILD_BENCHMARKS "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(RGBDGMM_INSTALL "Generate the install rules" ${PROJECT_IS_TOP_LEVEL})
 option(RGBDGMM_NATIVE "Compile this project's own tests, examples and benchmarks for the building machine's CPU (-march=native)" ${PROJECT_IS_TOP_LEVEL})
+option(RGBDGMM_REQUIRE_OPENCL "Fail at configure time when OpenCL is not found, instead of building without the OpenCL backend and its tests" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV QUIET COMPONENTS core imgproc imgcodecs videoio video)
@@ -48,6 +49,13 @@ list(APPEND RGBDGMM_EXPORTED rgbdgmm_threaded)
 # OpenCL device backend (backends/opencl). The kernel sources are embedded
 # into generated headers, so a program using it needs no kernel files.
 find_package(OpenCL QUIET)
+if(RGBDGMM_REQUIRE_OPENCL AND NOT OpenCL_FOUND)
+    message(FATAL_ERROR "rgbdgmm: RGBDGMM_REQUIRE_OPENCL is ON but no OpenCL was found (headers and libOpenCL: "
+                        "on Debian ocl-icd-opencl-dev and opencl-headers); install it or set RGBDGMM_REQUIRE_OPENCL=OFF")
+endif()
+if(NOT OpenCL_FOUND)
+    message(STATUS "rgbdgmm: OpenCL not found: no OpenCL backend, and its tests are not built")
+endif()
 if(OpenCL_FOUND)
     include(cmake/embed_kernels.cmake)
     set(RGBDGMM_KERNEL_DIR ${CMAKE_CURRENT_SOURCE_DIR}/include/rgbdgmm/kernel)

@@ -54,6 +54,12 @@ rgbdgmm_add_test(synth test_synth.cpp)
 # An outside project vendoring the source tree with add_subdirectory().
 add_test(NAME vendored_consumer COMMAND ${CMAKE_COMMAND} -DRGBDGMM_SOURCE=${PROJECT_SOURCE_DIR}
     -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/vendored -P ${CMAKE_CURRENT_SOURCE_DIR}/vendored/run.cmake)
+# RGBDGMM_REQUIRE_OPENCL=ON turns a configure without OpenCL into an error.
+add_test(NAME require_opencl COMMAND ${CMAKE_COMMAND} -DRGBDGMM_SOURCE=${PROJECT_SOURCE_DIR}
+    -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/require_opencl -P ${CMAKE_CURRENT_SOURCE_DIR}/compile/require_opencl.cmake)
+# .ci/setup without root or sudo stops with a clear message (tests/ci_setup_without_sudo.sh).
+add_test(NAME ci_setup_without_sudo COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ci_setup_without_sudo.sh
+    ${PROJECT_SOURCE_DIR}/.ci/setup ${CMAKE_CURRENT_BINARY_DIR}/ci_setup_without_sudo)
 
 # A translation unit built with fast-math must stop with config.hpp's #error.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
