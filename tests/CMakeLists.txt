@@ -60,6 +60,8 @@ add_test(NAME require_opencl COMMAND ${CMAKE_COMMAND} -DRGBDGMM_SOURCE=${PROJECT
 # .ci/setup without root or sudo stops with a clear message (tests/ci_setup_without_sudo.sh).
 add_test(NAME ci_setup_without_sudo COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ci_setup_without_sudo.sh
     ${PROJECT_SOURCE_DIR}/.ci/setup ${CMAKE_CURRENT_BINARY_DIR}/ci_setup_without_sudo)
+# The cross-checks' comparator reports one flipped bit, where it is.
+rgbdgmm_add_test(comparator test_comparator.cpp)
 
 # A translation unit built with fast-math must stop with config.hpp's #error.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
