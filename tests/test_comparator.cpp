@@ -115,27 +115,25 @@ TEST_CASE("comparator: +0 and -0 differ in their bytes, and the comparator says 
     CHECK(has(report, "colour.weight mode 0 x 5 y 0"));
 }
 
-TEST_CASE("comparator: one flipped bit in a result plane is reported with the plane's name and pixel")
+TEST_CASE("comparator: one flipped bit in any plane a result carries is reported with the plane's name and pixel")
 {
     const Sample base = sample();
-    const int x = 4, y = 9;
-    const std::size_t i = static_cast<std::size_t>(y * W + x);
-    {
+    const std::size_t i = static_cast<std::size_t>(9 * W + 4);
+    auto flipped_is_reported = [&](auto member, const char* name) {
         Result r = base.result;
-        flip_bit(r.fused_mask.data[i], 0);
+        auto& plane = r.*member;
+        REQUIRE_MESSAGE(!plane.data.empty(), name);
+        flip_bit(plane.data[i], 0);
         std::string report;
-        CHECK_FALSE(compare_result(base.result, r, report));
+        CHECK_MESSAGE(!compare_result(base.result, r, report), (std::string(name) + " is not compared"));
         INFO(report);
-        CHECK(has(report, "fused_mask x 4 y 9"));
-        CHECK(has(report, "fused_mask: 1 of " + std::to_string(W * H) + " entries differ"));
-    }
-    {
-        Result r = base.result;
-        flip_bit(r.depth_margin.data[i], 0);
-        std::string report;
-        CHECK_FALSE(compare_result(base.result, r, report));
-        INFO(report);
-        CHECK(has(report, "depth_margin x 4 y 9"));
-        CHECK_FALSE(has(report, "fused_mask"));
-    }
+        CHECK(has(report, std::string(name) + " x 4 y 9"));
+        CHECK(has(report, std::string(name) + ": 1 of " + std::to_string(W * H) + " entries differ"));
+        CHECK(report.find(" x ") == report.rfind(" x "));  // that plane only
+    };
+    flipped_is_reported(&Result::colour_mask, "colour_mask");
+    flipped_is_reported(&Result::depth_mask, "depth_mask");
+    flipped_is_reported(&Result::fused_mask, "fused_mask");
+    flipped_is_reported(&Result::colour_margin, "colour_margin");
+    flipped_is_reported(&Result::depth_margin, "depth_margin");
 }
