@@ -80,6 +80,10 @@ if(TARGET rgbdgmm::opencv)
     rgbdgmm_add_test(robustness_yaml test_robustness_yaml.cpp ${PROJECT_SOURCE_DIR}/examples/rgbdgmm/params_file.cpp
         LIBS opencv)
     target_include_directories(test_robustness_yaml PRIVATE ${PROJECT_SOURCE_DIR}/examples/rgbdgmm)
+    rgbdgmm_add_test(fuzz_yaml test_fuzz_yaml.cpp ${PROJECT_SOURCE_DIR}/examples/rgbdgmm/params_file.cpp LIBS opencv)
+    target_include_directories(test_fuzz_yaml PRIVATE ${PROJECT_SOURCE_DIR}/examples/rgbdgmm)
+    target_compile_definitions(test_fuzz_yaml PRIVATE RGBDGMM_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus")
+    set_tests_properties(fuzz_yaml PROPERTIES TIMEOUT 120)
 endif()
 
 # Backend cross-checks (threaded, and OpenCL where the target exists): every

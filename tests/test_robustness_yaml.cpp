@@ -134,3 +134,19 @@ TEST_CASE("misread_integer finds the literals OpenCV would misread, and only tho
     REQUIRE(m);
     CHECK(m->octal);
 }
+
+TEST_CASE("texts OpenCV's parser cannot read safely are refused before it sees them")
+{
+    // Both crashed OpenCV 4.6 (SIGSEGV) in the fuzz test: it reads past the
+    // end after an attribute's '=', and a NUL byte ends the text for it.
+    const auto calibration = [](const std::string& p) { rgbdgmm::read_calibration(p); };
+    std::string e = error_for("cut.xml", "<?xml version=", calibration);
+    CHECK(contains(e, "ends right after '='"));
+    e = error_for("cut_attr.xml", "<?xml version=\"1.0\"?>\n<opencv_storage>\n<rotation type_id=  \n", calibration);
+    CHECK(contains(e, "ends right after '='"));
+    const char nul[] = "<?xml version=\"1.0\"?>\n<opencv_storage>\n<a t=\n\0\n</opencv_storage>\n";
+    e = error_for("nul.xml", std::string(nul, sizeof nul - 1), calibration);
+    CHECK(contains(e, "contains a NUL byte"));
+    e = params_error("<?xml version=", ".xml");
+    CHECK(contains(e, "ends right after '='"));
+}

@@ -96,7 +96,10 @@ rgbdgmm::Params read_params_file(const std::string& path)
 {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) bad(path, "no such file");
-    if (const auto wrapped = rgbdgmm::detail::misread_integer(rgbdgmm::detail::file_text(path))) {
+    const std::string text = rgbdgmm::detail::file_text(path);
+    const std::string hazard = rgbdgmm::detail::filestorage_hazard(text);
+    if (!hazard.empty()) bad(path, hazard);
+    if (const auto wrapped = rgbdgmm::detail::misread_integer(text)) {
         const std::optional<IntRange> r = integer_range(wrapped->key);
         bad(path, rgbdgmm::detail::misread_message(*wrapped, r ? r->text() : ""));
     }

@@ -153,7 +153,20 @@ inline std::string misread_message(const MisreadInteger& m, const std::string& r
                   "value with a decimal point";
 }
 
-/// The text of a cv::FileStorage file, for misread_integer; empty for a
+/// Why a text must not reach cv::FileStorage, or "": OpenCV 4.6's XML
+/// parser reads past the end of a text that stops right after an
+/// attribute's '=' (found by tests/test_fuzz_yaml.cpp) and treats a NUL byte
+/// as that end.
+inline std::string filestorage_hazard(const std::string& text)
+{
+    if (text.find('\0') != std::string::npos) return "contains a NUL byte: it is not a text file";
+    const std::size_t last = text.find_last_not_of(" \t\r\n");
+    if (last != std::string::npos && text[last] == '=')
+        return "ends right after '=' (an unfinished attribute, which OpenCV's parser cannot read safely)";
+    return "";
+}
+
+/// The text of a cv::FileStorage file, for the checks above; empty for a
 /// compressed one (".gz"), which only OpenCV can read.
 inline std::string file_text(const std::string& path)
 {
@@ -264,6 +277,14 @@ inline void write_intrinsics(cv::FileStorage& fs, const char* name, const Intrin
 /// same layout) and validates it. See the header comment for the errors.
 inline Calibration read_calibration(const std::string& path)
 {
+    const std::string text = detail::file_text(path);
+    const std::string hazard = detail::filestorage_hazard(text);
+    if (!hazard.empty()) throw std::runtime_error("rgbdgmm: calibration file '" + path + "' " + hazard);
+    if (const std::optional<detail::MisreadInteger> bad = detail::misread_integer(text)) {
+        const bool side = bad->key == "width" || bad->key == "height";
+        throw std::runtime_error("rgbdgmm: calibration file '" + path + "': " +
+                                 detail::misread_message(*bad, side ? "[1, " + std::to_string(max_image_side) + "]" : ""));
+    }
     cv::FileStorage fs;
     try {
         if (!fs.open(path, cv::FileStorage::READ))
@@ -274,12 +295,6 @@ inline Calibration read_calibration(const std::string& path)
     const detail::YamlReader r{path};
     const cv::FileNode root = fs.root();
     if (!root.isMap()) throw std::runtime_error("rgbdgmm: calibration file '" + path + "' has no top-level mapping");
-
-    if (const std::optional<detail::MisreadInteger> bad = detail::misread_integer(detail::file_text(path))) {
-        const bool side = bad->key == "width" || bad->key == "height";
-        throw std::runtime_error("rgbdgmm: calibration file '" + path + "': " +
-                                 detail::misread_message(*bad, side ? "[1, " + std::to_string(max_image_side) + "]" : ""));
-    }
 
     Calibration c;
     c.depth = r.intrinsics(r.require(root, "", "depth"), "depth");
