@@ -1,12 +1,18 @@
 // fusion_study: F1 per built-in scene and modality for each fusion policy.
 //
 //   fusion_study [--width 320] [--height 240] [--frames N] [--scenes a,b,...]
-//                [--per-frame] [--depth-tb X] [--depth-var-init X]
-//                [--depth-var-min X] [--depth-var-max X] [--depth-noise X]
+//                [--seeds N [--categories a,b,...] [--per-seed]] [--per-frame]
+//                [--depth-tb X] [--depth-var-init X] [--depth-var-min X]
+//                [--depth-var-max X] [--depth-noise X]
 //
+// Without --seeds it runs the built-in presets; with --seeds N, the
+// randomised family (synth/family.hpp) instead: every category from seeds
+// 1..N, reported per category as the mean and the worst case over seeds,
+// with each rule's gap to the better modality (F1 - max(RGB, D));
+// --per-seed also lists every seed's F1 on stderr.
 // Each scene is rendered with depth registered to the colour camera and run
 // through the scalar backend: one Segmenter per fused policy (List 1, veto,
-// margin) and one with the 4-channel augmented mixture. RGB and D are the
+// margin, chroma) and one with the 4-channel augmented mixture. RGB and D are the
 // colour and depth masks (the same in every fused segmenter). F1 comes from
 // confusion counts summed over the frames after the preset's warm-up, against
 // the ground truth in the colour frame (CDnet labels: shadow counts as
@@ -34,11 +40,13 @@ namespace {
 using List1Policy = rgbdgmm::Policy<rgbdgmm::Mixtures<5>, rgbdgmm::ColourBgr8, rgbdgmm::Depth16, rgbdgmm::Hysteresis<3>>;
 using VetoPolicy = rgbdgmm::Policy<rgbdgmm::Mixtures<5>, rgbdgmm::ColourBgr8, rgbdgmm::Depth16, rgbdgmm::DepthVeto>;
 using MarginPolicy = rgbdgmm::Policy<rgbdgmm::Mixtures<5>, rgbdgmm::ColourBgr8, rgbdgmm::Depth16, rgbdgmm::MarginFusion>;
+using ChromaPolicy = rgbdgmm::Policy<rgbdgmm::Mixtures<5>, rgbdgmm::ColourBgr8, rgbdgmm::Depth16, rgbdgmm::ChromaFusion>;
 using AugmentedPolicy = rgbdgmm::Policy<rgbdgmm::Mixtures<5>, rgbdgmm::AugmentedBgrd, rgbdgmm::Depth16>;
 
 // Column order of every table.
-const char* const columns[] = {"RGB", "D", "4-ch", "list1", "veto", "margin"};
-constexpr int column_count = 6;
+const char* const columns[] = {"RGB", "D", "4-ch", "list1", "veto", "margin", "chroma"};
+constexpr int column_count = 7;
+constexpr int first_rule = 3;  // columns from here on are fusion rules
 
 struct Options {
     int width = 320;
@@ -46,6 +54,9 @@ struct Options {
     int frames = 0;
     bool per_frame = false;
     std::vector<std::string> scenes = rgbdgmm::synth::preset_names();
+    int seeds = 0;  // > 0: the randomised family
+    bool per_seed = false;
+    std::vector<std::string> categories = rgbdgmm::synth::family_categories();
     rgbdgmm::Params params;
 };
 
@@ -73,6 +84,9 @@ Options parse(int argc, char** argv)
         else if (a == "--frames") o.frames = std::stoi(value());
         else if (a == "--scenes") o.scenes = split(value());
         else if (a == "--per-frame") o.per_frame = true;
+        else if (a == "--seeds") o.seeds = std::stoi(value());
+        else if (a == "--per-seed") o.per_seed = true;
+        else if (a == "--categories") o.categories = split(value());
         else if (a == "--depth-tb") o.params.depth.varThreshold = std::stod(value());
         else if (a == "--depth-var-init") o.params.depth.varInit = std::stod(value());
         else if (a == "--depth-var-min") o.params.depth.varMin = std::stod(value());
@@ -115,7 +129,8 @@ struct SceneResult {
     std::vector<rgbdgmm::eval::SequenceEvaluator> eval;  // one per column
 };
 
-SceneResult run_scene(const std::string& name, const Options& o)
+SceneResult run_scene(const std::string& name, rgbdgmm::synth::SceneDescription description, std::uint64_t seed,
+                      const Options& o)
 {
     rgbdgmm::synth::SceneConfig cfg;
     cfg.preset = name;
@@ -123,12 +138,14 @@ SceneResult run_scene(const std::string& name, const Options& o)
     cfg.height = o.height;
     cfg.frames = o.frames;
     cfg.registered = true;
-    rgbdgmm::synth::Scene scene(cfg);
+    cfg.seed = seed;
+    rgbdgmm::synth::Scene scene(cfg, std::move(description));
     const int w = scene.width(), h = scene.height();
 
     rgbdgmm::Segmenter<List1Policy, rgbdgmm::ScalarBackend> list1(w, h, o.params);
     rgbdgmm::Segmenter<VetoPolicy, rgbdgmm::ScalarBackend> veto(w, h, o.params);
     rgbdgmm::Segmenter<MarginPolicy, rgbdgmm::ScalarBackend> margin(w, h, o.params);
+    rgbdgmm::Segmenter<ChromaPolicy, rgbdgmm::ScalarBackend> chroma(w, h, o.params);
     rgbdgmm::Segmenter<AugmentedPolicy, rgbdgmm::ScalarBackend> augmented(w, h, o.params);
 
     SceneResult r;
@@ -154,8 +171,104 @@ SceneResult run_scene(const std::string& name, const Options& o)
         r.eval[2].add(i, augmented.apply(colour, depth).fused_mask.data, f.ground_truth);
         r.eval[4].add(i, veto.apply(colour, depth).fused_mask.data, f.ground_truth);
         r.eval[5].add(i, margin.apply(colour, depth).fused_mask.data, f.ground_truth);
+        r.eval[6].add(i, chroma.apply(colour, depth).fused_mask.data, f.ground_truth);
     }
     return r;
+}
+
+// F1 as 2 TP / (2 TP + FP + FN): 0 for a detector that finds nothing of
+// foreground there is (where precision is undefined), 1 where there was
+// nothing to find and nothing was claimed.
+std::vector<double> scores(const SceneResult& r)
+{
+    std::vector<double> f1;
+    for (const auto& e : r.eval) {
+        const rgbdgmm::eval::Counts& c = e.total();
+        const double denominator = static_cast<double>(2 * c.tp + c.fp + c.fn);
+        f1.push_back(denominator == 0.0 ? 1.0 : static_cast<double>(2 * c.tp) / denominator);
+    }
+    return f1;
+}
+
+void print_cell(double v, bool bold)
+{
+    if (bold) std::printf(" **%.3f** |", v);
+    else std::printf(" %.3f |", v);
+}
+
+void print_header(const Options& o, const char* counted)
+{
+    const rgbdgmm::MixtureParams& d = o.params.depth;
+    std::printf("F1 at %dx%d, scalar backend, depth registered; %s.\nDepth mixture: Tb %g, varInit %g, varMin %g, "
+                "varMax %g, noiseCoefficient %g.\n\n",
+                o.width, o.height, counted, d.varThreshold, d.varInit, d.varMin, d.varMax, d.noiseCoefficient);
+}
+
+// The randomised family: per category, each column's mean and worst case
+// over the seeds, then each rule's gap to the better modality: the mean's
+// (mean F1 - max(mean RGB, mean D)) and the worst seed's (min over seeds of
+// F1 - max(RGB, D) on that seed).
+int run_family(const Options& o, std::chrono::steady_clock::time_point start)
+{
+    struct Category {
+        std::string name;
+        std::vector<std::vector<double>> f1;  // per seed, per column
+    };
+    std::vector<Category> cats;
+    for (const std::string& c : o.categories) {
+        Category cat{c, {}};
+        for (int seed = 1; seed <= o.seeds; ++seed) {
+            try {
+                const auto s = static_cast<std::uint64_t>(seed);
+                cat.f1.push_back(scores(run_scene(c, rgbdgmm::synth::make_family_scene(c, s), s, o)));
+                if (o.per_seed) {
+                    std::fprintf(stderr, "%s#%d", c.c_str(), seed);
+                    for (double v : cat.f1.back()) std::fprintf(stderr, " %.3f", v);
+                    std::fprintf(stderr, "\n");
+                }
+            } catch (const std::exception& e) {
+                std::fprintf(stderr, "fusion_study: %s: %s\n", c.c_str(), e.what());
+                return 1;
+            }
+        }
+        std::fprintf(stderr, "%s done\n", c.c_str());
+        cats.push_back(std::move(cat));
+    }
+    char counted[160];
+    std::snprintf(counted, sizeof counted, "randomised family, seeds 1-%d per category; mean / worst seed", o.seeds);
+    print_header(o, counted);
+    std::printf("| category |");
+    for (const char* c : columns) std::printf(" %s |", c);
+    for (int c = first_rule; c < column_count; ++c) std::printf(" %s gap mean / worst |", columns[c]);
+    std::printf("\n|---|");
+    for (int c = 0; c < column_count + (column_count - first_rule); ++c) std::printf("---|");
+    std::printf("\n");
+    double total[column_count] = {};
+    for (const Category& cat : cats) {
+        std::printf("| %s |", cat.name.c_str());
+        double mean[column_count] = {};
+        for (int c = 0; c < column_count; ++c) {
+            double worst = 1.0;
+            for (const auto& seed : cat.f1) {
+                mean[c] += seed[static_cast<std::size_t>(c)] / static_cast<double>(cat.f1.size());
+                worst = std::min(worst, seed[static_cast<std::size_t>(c)]);
+            }
+            total[c] += mean[c] / static_cast<double>(cats.size());
+            std::printf(" %.3f / %.3f |", mean[c], worst);
+        }
+        for (int c = first_rule; c < column_count; ++c) {
+            double worst_gap = 1.0;
+            for (const auto& seed : cat.f1)
+                worst_gap = std::min(worst_gap, seed[static_cast<std::size_t>(c)] - std::max(seed[0], seed[1]));
+            std::printf(" %+.3f / %+.3f |", mean[c] - std::max(mean[0], mean[1]), worst_gap);
+        }
+        std::printf("\n");
+    }
+    std::printf("| mean |");
+    for (int c = 0; c < column_count; ++c) std::printf(" %.3f |", total[c]);
+    std::printf("\n");
+    std::fprintf(stderr, "%.1f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    return 0;
 }
 
 }  // namespace
@@ -171,20 +284,18 @@ int main(int argc, char** argv)
         return 2;
     }
     const auto start = std::chrono::steady_clock::now();
+    if (o.seeds > 0) return run_family(o, start);
     std::vector<SceneResult> results;
     for (const std::string& s : o.scenes) {
         try {
-            results.push_back(run_scene(s, o));
+            results.push_back(run_scene(s, rgbdgmm::synth::make_preset(s), 1, o));
         } catch (const std::exception& e) {
             std::fprintf(stderr, "fusion_study: %s: %s\n", s.c_str(), e.what());
             return 1;
         }
         std::fprintf(stderr, "%s done\n", s.c_str());
     }
-    const rgbdgmm::MixtureParams& d = o.params.depth;
-    std::printf("F1 at %dx%d, scalar backend, depth registered; counts summed over the frames after each preset's "
-                "warm-up.\nDepth mixture: Tb %g, varInit %g, varMin %g, varMax %g, noiseCoefficient %g.\n\n",
-                o.width, o.height, d.varThreshold, d.varInit, d.varMin, d.varMax, d.noiseCoefficient);
+    print_header(o, "counts summed over the frames after each preset's warm-up");
     std::printf("| scene | frames (evaluated) |");
     for (const char* c : columns) std::printf(" %s |", c);
     std::printf("\n|---|---|");
@@ -193,13 +304,11 @@ int main(int argc, char** argv)
     double sum[column_count] = {};
     for (const SceneResult& r : results) {
         std::printf("| %s | %d (%d-%d) |", r.name.c_str(), r.frames, r.first, r.frames - 1);
-        double best = -1.0;
-        for (int c = 3; c < column_count; ++c) best = std::max(best, r.eval[static_cast<std::size_t>(c)].summary().f1);
+        const std::vector<double> f1 = scores(r);
+        const double best = *std::max_element(f1.begin() + first_rule, f1.end());
         for (int c = 0; c < column_count; ++c) {
-            const double f1 = r.eval[static_cast<std::size_t>(c)].summary().f1;
-            sum[c] += f1;
-            if (c >= 3 && f1 == best) std::printf(" **%.3f** |", f1);
-            else std::printf(" %.3f |", f1);
+            sum[c] += f1[static_cast<std::size_t>(c)];
+            print_cell(f1[static_cast<std::size_t>(c)], c >= first_rule && f1[static_cast<std::size_t>(c)] == best);
         }
         std::printf("\n");
     }

@@ -53,6 +53,8 @@ void run(int w, int h, int frames)
         d.add(s.fusion_output);
         d.add(r.colour_mask.data);
         d.add(r.colour_margin.data);
+        d.add(r.colour_chroma.data);
+        d.add(r.colour_hue.data);
         d.add(r.depth_mask.data);
         d.add(r.depth_margin.data);
         d.add(r.fused_mask.data);

@@ -347,6 +347,8 @@ private:
         if constexpr (P::has_colour) {
             result_.colour_mask = Plane<std::uint8_t>(width_, height_);
             result_.colour_margin = Plane<float>(width_, height_);
+            result_.colour_chroma = Plane<float>(width_, height_);
+            result_.colour_hue = Plane<float>(width_, height_);
         }
         if constexpr (P::depth_mixture) {
             const int w = registers_foreground() ? depth_width_ : width_;

@@ -44,7 +44,8 @@ RGBDGMM_INLINE int rgbdgmm_load_depth(__global const rgbdgmm_depth_t* depth, int
 __kernel void rgbdgmm_colour_stage(__global float* weight, __global float* variance, __global float* mean,
                                    __global uchar* modes_used, __global const uchar* colour,
                                    __global const rgbdgmm_depth_t* depth, int plane, rgbdgmm_mixture_params p,
-                                   float augmented_scale, __global uchar* mask, __global float* margin)
+                                   float augmented_scale, __global uchar* mask, __global float* margin,
+                                   __global float* chroma, __global float* hue)
 {
     const int pixel = (int)get_global_id(0);
     if (pixel >= plane) return;
@@ -60,11 +61,13 @@ __kernel void rgbdgmm_colour_stage(__global float* weight, __global float* varia
     (void)augmented_scale;
 #endif
     int label;
-    float m;
+    float m, c, h;
     rgbdgmm_mixture_update(weight, variance, mean, modes_used, pixel, plane, RGBDGMM_MODES, RGBDGMM_COLOUR_CHANNELS,
-                           obs, 1, p, &label, &m);
+                           obs, 1, p, &label, &m, &c, &h);
     mask[pixel] = (uchar)label;
     margin[pixel] = m;
+    chroma[pixel] = c;
+    hue[pixel] = h;
 }
 
 /* Depth mixture stage: a pixel with no reading keeps its model, is labelled
@@ -78,29 +81,43 @@ __kernel void rgbdgmm_depth_stage(__global float* weight, __global float* varian
     float mm;
     int label = RGBDGMM_LABEL_BACKGROUND;
     float m = RGBDGMM_MARGIN_NO_READING;
+    float unused_chroma, unused_hue;
     if (rgbdgmm_load_depth(depth, pixel, &mm))
-        rgbdgmm_mixture_update(weight, variance, mean, modes_used, pixel, plane, RGBDGMM_MODES, 1, &mm, 1, p, &label, &m);
+        rgbdgmm_mixture_update(weight, variance, mean, modes_used, pixel, plane, RGBDGMM_MODES, 1, &mm, 1, p, &label, &m,
+                               &unused_chroma, &unused_hue);
     mask[pixel] = (uchar)label;
     margin[pixel] = m;
 }
 
 #if RGBDGMM_FUSES
+/* The frame context's counts (kernel/fusion.h), added into counts[0]
+ * (colour only) and counts[1] (readings), which the host zeroes first.
+ * Work-item i visits pixels i, i + stride, ...: neighbouring items read
+ * neighbouring bytes, and one atomic per counter and item suffices. */
+__kernel void rgbdgmm_fusion_count_stage(__global const uchar* colour_mask, __global const float* depth_margin,
+                                         volatile __global uint* counts, int plane, int stride)
+{
+    uint colour_only = 0u;
+    uint readings = 0u;
+    for (int p = (int)get_global_id(0); p < plane; p += stride) {
+        readings += (uint)rgbdgmm_fusion_has_reading(depth_margin[p]);
+        colour_only += (uint)rgbdgmm_fusion_colour_only(colour_mask[p], depth_margin[p]);
+    }
+    if (colour_only) atomic_add(&counts[0], colour_only);
+    if (readings) atomic_add(&counts[1], readings);
+}
+
 /* One pixel of fusion: the policy's rule through RGBDGMM_FUSE(in, state),
  * given the depth evidence (mask, margin, mm) in the colour grid. */
 RGBDGMM_INLINE void rgbdgmm_fuse_pixel(int pixel, __global const uchar* colour_mask, __global const float* colour_margin,
+                                       __global const float* colour_chroma, __global const float* colour_hue,
                                        __global const uchar* depth_mask, __global const float* depth_margin,
-                                       float depth_mm, __global char* counter, __global uchar* output,
-                                       __global uchar* fused)
+                                       float depth_mm, __global const uint* counts, __global char* counter,
+                                       __global uchar* output, __global uchar* fused)
 {
-    rgbdgmm_fusion_input f;
-    const int colour_label = colour_mask[pixel];
-    f.colour = colour_label == RGBDGMM_LABEL_FOREGROUND;
-    f.colour_shadow = colour_label != RGBDGMM_LABEL_FOREGROUND && colour_label != RGBDGMM_LABEL_BACKGROUND;
-    f.colour_margin = colour_margin[pixel];
-    f.depth_margin = depth_margin[pixel];
-    f.depth_valid = f.depth_margin >= 0.0f;
-    f.depth = depth_mask[pixel] == RGBDGMM_LABEL_FOREGROUND;
-    f.depth_mm = depth_mm;
+    const rgbdgmm_fusion_input f = rgbdgmm_fusion_make_input(
+        colour_mask[pixel], colour_margin[pixel], colour_chroma[pixel], colour_hue[pixel], depth_mask[pixel],
+        depth_margin[pixel], depth_mm, rgbdgmm_fusion_share(counts[0], counts[1]));
     rgbdgmm_fusion_state st;
     st.counter = counter[pixel];
     st.output = output[pixel];
@@ -112,28 +129,32 @@ RGBDGMM_INLINE void rgbdgmm_fuse_pixel(int pixel, __global const uchar* colour_m
 
 /* Fusion stage, depth on the colour grid: its depth from the input frame. */
 __kernel void rgbdgmm_fuse_stage(__global const uchar* colour_mask, __global const float* colour_margin,
+                                 __global const float* colour_chroma, __global const float* colour_hue,
                                  __global const uchar* depth_mask, __global const float* depth_margin,
-                                 __global const rgbdgmm_depth_t* depth, __global char* counter, __global uchar* output,
-                                 __global uchar* fused, int plane)
+                                 __global const rgbdgmm_depth_t* depth, __global const uint* counts,
+                                 __global char* counter, __global uchar* output, __global uchar* fused, int plane)
 {
     const int pixel = (int)get_global_id(0);
     if (pixel >= plane) return;
     float mm;
     rgbdgmm_load_depth(depth, pixel, &mm);
-    rgbdgmm_fuse_pixel(pixel, colour_mask, colour_margin, depth_mask, depth_margin, mm, counter, output, fused);
+    rgbdgmm_fuse_pixel(pixel, colour_mask, colour_margin, colour_chroma, colour_hue, depth_mask, depth_margin, mm,
+                       counts, counter, output, fused);
 }
 
 /* Fusion stage after registering the depth foreground: the registered
  * planes (resolve's output) in the colour grid. */
 __kernel void rgbdgmm_fuse_registered_stage(__global const uchar* colour_mask, __global const float* colour_margin,
+                                            __global const float* colour_chroma, __global const float* colour_hue,
                                             __global const uchar* depth_mask, __global const float* depth_margin,
-                                            __global const float* depth_mm, __global char* counter,
-                                            __global uchar* output, __global uchar* fused, int plane)
+                                            __global const float* depth_mm, __global const uint* counts,
+                                            __global char* counter, __global uchar* output, __global uchar* fused,
+                                            int plane)
 {
     const int pixel = (int)get_global_id(0);
     if (pixel >= plane) return;
-    rgbdgmm_fuse_pixel(pixel, colour_mask, colour_margin, depth_mask, depth_margin, depth_mm[pixel], counter, output,
-                       fused);
+    rgbdgmm_fuse_pixel(pixel, colour_mask, colour_margin, colour_chroma, colour_hue, depth_mask, depth_margin,
+                       depth_mm[pixel], counts, counter, output, fused);
 }
 #endif
 

@@ -9,6 +9,7 @@
 #define RGBDGMM_KERNEL_FUSION_H
 
 #include "compat.h"
+#include "mixture.h"
 
 typedef struct rgbdgmm_fusion_input {
     int colour;          /* 1 where the colour mask says foreground (255), 0 for background or shadow */
@@ -16,9 +17,47 @@ typedef struct rgbdgmm_fusion_input {
     int depth_valid;     /* 0 where depth has no reading at this pixel */
     int colour_shadow;   /* 1 where the colour mask says shadow */
     float colour_margin; /* colour mixture's margin (mixture.h); < 1 roughly means background */
+    float colour_chroma; /* the part of colour_margin no change of brightness explains (mixture.h) */
+    float colour_hue;    /* squared tangent of the angle between the pixel's and the background's colour */
     float depth_margin;  /* depth mixture's margin; meaningless where depth_valid == 0 */
     float depth_mm;      /* the depth reading in millimetres; 0 where none */
+    float colour_only_share; /* the whole frame's rgbdgmm_fusion_share: the same for every pixel */
 } rgbdgmm_fusion_input;
+
+/* The frame context every rule is given: of the pixels with a depth
+ * reading, the share where colour claims foreground while depth sees its
+ * background (margin < 1). A change of illumination makes colour claim most
+ * of the frame at once while depth sees nothing move; objects, however
+ * large, rarely cover that much of it. The counts are integers summed over
+ * the fusion grid, so every backend's share has the same bits. */
+RGBDGMM_INLINE int rgbdgmm_fusion_has_reading(float depth_margin) { return depth_margin >= 0.0f; }
+RGBDGMM_INLINE int rgbdgmm_fusion_colour_only(int colour_label, float depth_margin)
+{
+    return colour_label == RGBDGMM_LABEL_FOREGROUND && depth_margin >= 0.0f && depth_margin < 1.0f;
+}
+RGBDGMM_INLINE float rgbdgmm_fusion_share(unsigned colour_only, unsigned readings)
+{
+    return readings > 0u ? (float)colour_only / (float)readings : 0.0f;
+}
+
+/* One pixel's input, from the stages' outputs in the fusion grid. */
+RGBDGMM_INLINE rgbdgmm_fusion_input rgbdgmm_fusion_make_input(int colour_label, float colour_margin, float colour_chroma,
+                                                              float colour_hue, int depth_label, float depth_margin,
+                                                              float depth_mm, float share)
+{
+    rgbdgmm_fusion_input f;
+    f.colour = colour_label == RGBDGMM_LABEL_FOREGROUND;
+    f.colour_shadow = colour_label != RGBDGMM_LABEL_FOREGROUND && colour_label != RGBDGMM_LABEL_BACKGROUND;
+    f.colour_margin = colour_margin;
+    f.colour_chroma = colour_chroma;
+    f.colour_hue = colour_hue;
+    f.depth_margin = depth_margin;
+    f.depth_valid = rgbdgmm_fusion_has_reading(depth_margin);
+    f.depth = depth_label == RGBDGMM_LABEL_FOREGROUND;
+    f.depth_mm = depth_mm;
+    f.colour_only_share = share;
+    return f;
+}
 
 typedef struct rgbdgmm_fusion_state {
     int counter; /* rule-defined; starts at 0 */

@@ -11,7 +11,10 @@
  *   - the pixel's margin: the smallest D^2 / (Tb * var) over the background
  *     modes, i.e. how far, in units of the background threshold, the pixel
  *     lies from its background (< 1 usually means background; RGBDGMM_FLT_MAX
- *     when the mixture has no background mode yet).
+ *     when the mixture has no background mode yet);
+ *   - for colour, the nearest background mode's chroma and hue evidence
+ *     (rgbdgmm_colour_evidence): what of the difference no change of
+ *     illumination explains.
  *
  * Per mode, in order of decreasing weight:
  *   w <- (1 - alpha) w - alpha cT
@@ -122,12 +125,45 @@ RGBDGMM_INLINE RGBDGMM_HOT rgbdgmm_vi rgbdgmm_is_shadow(const rgbdgmm_vf* x, int
     return shadow;
 }
 
+/* Colour evidence against the nearest background mode (mean mu, threshold
+ * tb = Tb var), from x.mu and mu.mu: x splits into a * mu (a = x.mu / mu.mu,
+ * the brightness ratio) and the chromatic distortion CD = x - a mu, so that
+ * |x - mu|^2 = CD^2 + (1 - a)^2 mu.mu. A change of illumination scales the
+ * background's colour and leaves CD small; an object of another colour does
+ * not. Sets *chroma = CD^2 / tb (the margin's share that no change of
+ * brightness explains, in the margin's units) and *hue = CD^2 / (a mu)^2,
+ * the squared tangent of the angle between x and mu (free of scale). With
+ * fewer than 3 channels, or no background mode, chroma = hue = FLT_MAX
+ * (nothing is known); with a black background (mu.mu = 0) a = 0. */
+RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_colour_evidence(const rgbdgmm_vf* x, int channels, rgbdgmm_vf dot_xm,
+                                                        rgbdgmm_vf norm_m, rgbdgmm_vf tb, rgbdgmm_vf* chroma,
+                                                        rgbdgmm_vf* hue)
+{
+    const rgbdgmm_vf none = rgbdgmm_splatf(RGBDGMM_FLT_MAX);
+    if (channels < 3) {
+        *chroma = none;
+        *hue = none;
+        return;
+    }
+    const rgbdgmm_vi known = tb > 0.0f;
+    const rgbdgmm_vi lit = norm_m > 0.0f;
+    const rgbdgmm_vf a = lit ? dot_xm / (lit ? norm_m : rgbdgmm_splatf(1.0f)) : rgbdgmm_splatf(0.0f);
+    rgbdgmm_vf x2 = rgbdgmm_splatf(0.0f);
+    for (int c = 0; c < channels; ++c) x2 += x[c] * x[c];
+    /* |x|^2 - a x.mu, clamped: rounding may take it a hair below zero */
+    const rgbdgmm_vf cd2 = rgbdgmm_vmaxf(x2 - a * dot_xm, rgbdgmm_splatf(0.0f));
+    const rgbdgmm_vf scaled = a * a * norm_m;
+    *chroma = known ? cd2 / (known ? tb : rgbdgmm_splatf(1.0f)) : none;
+    const rgbdgmm_vi hue_known = known & (scaled > 0.0f);
+    *hue = hue_known ? cd2 / (hue_known ? scaled : rgbdgmm_splatf(1.0f)) : none;
+}
+
 /* Update RGBDGMM_LANES neighbouring pixels, first .. first + RGBDGMM_LANES - 1,
  * of a mixture with `max_modes` modes of `channels` channels whose planes are
  * `plane` values apart, with the observations x[c] (one lane vector per
  * channel). Only the lanes of `update` learn; the others are left untouched
  * (pixels with no reading, or padding). Sets *label (0 background, 255
- * foreground, shadow_value for a shadow) and *margin per lane.
+ * foreground, shadow_value for a shadow), *margin, *chroma and *hue per lane.
  *
  * Each lane runs the rule of the header comment on its own pixel, as a
  * straight line of masked operations; lanes only share control flow, which
@@ -155,7 +191,8 @@ RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_mixture_update(RGBDGMM_GLOBAL float* wei
                                                        RGBDGMM_GLOBAL float* mean, RGBDGMM_GLOBAL rgbdgmm_u8* modes_used,
                                                        int first, int plane, int max_modes, int channels,
                                                        const rgbdgmm_vf* x, rgbdgmm_vi update, rgbdgmm_mixture_params p,
-                                                       rgbdgmm_vi* label, rgbdgmm_vf* margin)
+                                                       rgbdgmm_vi* label, rgbdgmm_vf* margin, rgbdgmm_vf* chroma,
+                                                       rgbdgmm_vf* hue)
 {
     rgbdgmm_vf w[RGBDGMM_MAX_MODES];
     rgbdgmm_vf var[RGBDGMM_MAX_MODES];
@@ -172,6 +209,10 @@ RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_mixture_update(RGBDGMM_GLOBAL float* wei
     rgbdgmm_vf key = rgbdgmm_splatf(0.0f);       /* the fitted mode's weight, before pruning */
     rgbdgmm_vf total = rgbdgmm_splatf(0.0f);
     rgbdgmm_vf nearest = rgbdgmm_splatf(RGBDGMM_FLT_MAX);
+    /* x.mu, mu.mu and Tb var of the nearest background mode (colour only) */
+    rgbdgmm_vf near_dot = zero_f;
+    rgbdgmm_vf near_norm = zero_f;
+    rgbdgmm_vf near_tb = zero_f;
     int loaded = 0; /* slots 0 .. loaded-1 hold their variances and means */
     int aged = 0;   /* slots 0 .. aged-1 hold their new weights */
 
@@ -197,7 +238,20 @@ RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_mixture_update(RGBDGMM_GLOBAL float* wei
             const rgbdgmm_vf tb = p.var_threshold * v;
             const rgbdgmm_vi in_background = searching & (total < p.background_ratio);
             background = background | (in_background & (dist2 < tb));
-            nearest = in_background ? rgbdgmm_vminf(nearest, dist2 / tb) : nearest;
+            const rgbdgmm_vf distance = dist2 / tb;
+            const rgbdgmm_vi nearer = in_background & (distance < nearest);
+            nearest = nearer ? distance : nearest;
+            if (channels >= 3) {
+                rgbdgmm_vf xm = zero_f;
+                rgbdgmm_vf mm = zero_f;
+                for (int c = 0; c < channels; ++c) {
+                    xm += x[c] * mu[m * channels + c];
+                    mm += mu[m * channels + c] * mu[m * channels + c];
+                }
+                near_dot = nearer ? xm : near_dot;
+                near_norm = nearer ? mm : near_norm;
+                near_tb = nearer ? tb : near_tb;
+            }
             const rgbdgmm_vi fits = searching & (dist2 < p.var_threshold_gen * v);
             if (rgbdgmm_any(fits)) {
                 const rgbdgmm_vf wf = wm + p.alpha;
@@ -280,6 +334,7 @@ RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_mixture_update(RGBDGMM_GLOBAL float* wei
         *label = shadow ? rgbdgmm_splati(p.shadow_value) : *label;
     }
     *margin = nearest;
+    rgbdgmm_colour_evidence(x, channels, near_dot, near_norm, near_tb, chroma, hue);
 
     if (p.alpha > 0.0f) {
         for (int m = 0; m < max_modes; ++m) {

@@ -184,13 +184,45 @@ inline Schedule steps(std::vector<std::pair<int, double>> keys)
     return s;
 }
 
+/// A flat panel (poster, board) sliding along the back wall at z = `back`:
+/// its front face `offset` metres in front of the wall, half that thick.
+struct WallPanel {
+    double width = 0.7, height = 0.5;
+    double centre_y = 1.1;
+    double offset = 0.02;
+    double x0 = -2.0, x1 = 2.0;  ///< centre's path from frame f0 to f1
+    int f0 = 60, f1 = 160;
+    int material = 0;
+};
+
+inline void add_wall_panel(SceneDescription& d, double back, const WallPanel& w)
+{
+    Prop p;
+    p.solid = box({0.0, 0.0, 0.0}, {0.5 * w.width, 0.5 * w.height, 0.25 * w.offset}, w.material);
+    p.foreground = true;
+    p.appear = w.f0;
+    const double z = back - 0.75 * w.offset;
+    p.path = {{w.f0, Vec3(w.x0, w.centre_y, z)}, {w.f1, Vec3(w.x1, w.centre_y, z)}};
+    d.props.push_back(p);
+}
+
+/// The same plaster as the back wall (base_room's `back` material) with
+/// another texture seed: the wall's own colours on another object.
+inline int wall_paint(SceneDescription& d, const RoomMaterials& m, std::uint64_t salt)
+{
+    Material paint = d.materials[static_cast<std::size_t>(m.back)];
+    paint.salt = salt;
+    return d.add_material(paint);
+}
+
 }  // namespace detail
 
 /// Names of all presets, in a fixed order.
 inline std::vector<std::string> preset_names()
 {
-    return {"ordinary",    "challenging", "illumination", "colour_camouflage", "depth_camouflage",
-            "intermittent", "out_of_range", "shadows",     "bootstrapping"};
+    return {"ordinary",     "challenging",  "illumination", "colour_camouflage", "depth_camouflage",
+            "intermittent", "out_of_range", "shadows",      "bootstrapping",     "wall_panel",
+            "double_camouflage", "panel_light_switch"};
 }
 
 /// Builds a preset's description; throws std::invalid_argument for an unknown name.
@@ -304,6 +336,36 @@ inline SceneDescription make_preset(const std::string& name)
         d.walkers.push_back(walker_with(m, m.shirt_green, {{0, 0.3, 2.8}, {70, 0.3, 2.8}, {130, 2.7, 2.8}}));
         d.walkers.push_back(walker_with(m, m.shirt_red, {{0, -0.5, 1.9}, {48, -2.4, 1.9}}));
         add_crossing(d, m, m.shirt_stripes, 3.5, 2.6, -2.6, 120);
+    } else if (name == "wall_panel" || name == "double_camouflage" || name == "panel_light_switch") {
+        // True depth camouflage (SBM-RGBD's sense): a striped red poster board
+        // slides along the bare back wall at 3.5 m, its face 2 cm (one
+        // sigma_z there) in front of the wall, so depth cannot see it; in
+        // double_camouflage it wears the wall's own paint; in
+        // panel_light_switch both ceiling lights go off while it moves.
+        const double back = 3.5;
+        const RoomMaterials m = base_room(d, back, false);
+        WallPanel w;
+        w.width = 0.7;
+        w.height = 0.5;
+        w.centre_y = 1.1;
+        w.offset = 0.02;
+        w.x0 = -2.0;
+        w.x1 = 2.0;
+        w.f0 = 60;
+        w.f1 = 180;
+        if (name == "double_camouflage") {
+            d.summary = "a board in the back wall's paint sliding 2 cm (1 sigma_z) in front of it, at 3.5 m";
+            w.material = wall_paint(d, m, 41);
+        } else {
+            w.material = d.add_material(mat(Pattern::stripes, {0.55, 0.14, 0.10}, {0.45, 0.40, 0.12}, 6.0, 0.0, 42));
+            d.summary = "a red poster board sliding 2 cm (1 sigma_z) in front of the back wall at 3.5 m";
+        }
+        if (name == "panel_light_switch") {
+            d.summary += "; both ceiling lights off at 100, on at 150";
+            d.lights[0].schedule = steps({{0, 1.0}, {100, 0.0}, {150, 1.0}});
+            d.lights[1].schedule = steps({{0, 1.0}, {100, 0.0}, {150, 1.0}});
+        }
+        add_wall_panel(d, back, w);
     } else {
         throw std::invalid_argument("synth::make_preset: unknown preset '" + name + "'");
     }

@@ -654,6 +654,8 @@ struct OpenCLBackend {
                 set_arg(k, 8, fp.augmented_depth_scale);
                 set_arg(k, 9, s.colour_mask.device.get());
                 set_arg(k, 10, s.colour_margin.device.get());
+                set_arg(k, 11, s.colour_chroma.device.get());
+                set_arg(k, 12, s.colour_hue.device.get());
                 cl_event waits[2] = {ev_colour, ev_depth};
                 const cl_uint nwait = P::augmented ? 2u : 1u;
                 check(clEnqueueNDRangeKernel(compute_.get(), k, 1, nullptr, &global, nullptr, nwait, waits, &ev),
@@ -699,35 +701,37 @@ struct OpenCLBackend {
                     enqueue_kernel(r, reg_.colour_global, "resolve", s.ev_compute);
                 }
             }
-            // Stage 3: fusion (on the registered planes in the foreground order).
+            // Stage 3: the frame's counts, then fusion (on the registered
+            // planes in the foreground order).
             if constexpr (P::fuses) {
-                if (mode == Mode::foreground) {
-                    cl_kernel k = fuse_registered_kernel_.get();
-                    set_arg(k, 0, s.colour_mask.device.get());
-                    set_arg(k, 1, s.colour_margin.device.get());
-                    set_arg(k, 2, s.registered_mask.device.get());
-                    set_arg(k, 3, s.registered_margin.device.get());
-                    set_arg(k, 4, s.registered_mm.device.get());
-                    set_arg(k, 5, fusion_counter_.get());
-                    set_arg(k, 6, fusion_output_.get());
-                    set_arg(k, 7, s.fused_mask.device.get());
-                    set_arg(k, 8, plane);
-                    enqueue_kernel(k, global, "fuse_registered", s.ev_compute);
-                } else {
-                    cl_kernel k = fuse_kernel_.get();
-                    set_arg(k, 0, s.colour_mask.device.get());
-                    set_arg(k, 1, s.colour_margin.device.get());
-                    set_arg(k, 2, s.depth_mask.device.get());
-                    set_arg(k, 3, s.depth_margin.device.get());
-                    set_arg(k, 4, depth_in);
-                    set_arg(k, 5, fusion_counter_.get());
-                    set_arg(k, 6, fusion_output_.get());
-                    set_arg(k, 7, s.fused_mask.device.get());
-                    set_arg(k, 8, plane);
-                    check(clEnqueueNDRangeKernel(compute_.get(), k, 1, nullptr, &global, nullptr, 0, nullptr, &ev),
-                          "clEnqueueNDRangeKernel(fuse)");
-                    s.ev_compute.reset(ev);
-                }
+                const bool registered = mode == Mode::foreground;
+                cl_mem depth_mask = registered ? s.registered_mask.device.get() : s.depth_mask.device.get();
+                cl_mem depth_margin = registered ? s.registered_margin.device.get() : s.depth_margin.device.get();
+                const cl_uint zero = 0;
+                opencl::check(clEnqueueFillBuffer(compute_.get(), fusion_counts_.get(), &zero, sizeof zero, 0,
+                                                  2 * sizeof zero, 0, nullptr, nullptr),
+                              "clEnqueueFillBuffer(fusion counts)");
+                cl_kernel c = count_kernel_.get();
+                set_arg(c, 0, s.colour_mask.device.get());
+                set_arg(c, 1, depth_margin);
+                set_arg(c, 2, fusion_counts_.get());
+                set_arg(c, 3, plane);
+                set_arg(c, 4, cl_int(count_global_));
+                enqueue_kernel(c, count_global_, "fusion_count", s.ev_compute);
+                cl_kernel k = registered ? fuse_registered_kernel_.get() : fuse_kernel_.get();
+                set_arg(k, 0, s.colour_mask.device.get());
+                set_arg(k, 1, s.colour_margin.device.get());
+                set_arg(k, 2, s.colour_chroma.device.get());
+                set_arg(k, 3, s.colour_hue.device.get());
+                set_arg(k, 4, depth_mask);
+                set_arg(k, 5, depth_margin);
+                set_arg(k, 6, registered ? s.registered_mm.device.get() : depth_in);
+                set_arg(k, 7, fusion_counts_.get());
+                set_arg(k, 8, fusion_counter_.get());
+                set_arg(k, 9, fusion_output_.get());
+                set_arg(k, 10, s.fused_mask.device.get());
+                set_arg(k, 11, plane);
+                enqueue_kernel(k, global, registered ? "fuse_registered" : "fuse", s.ev_compute);
             }
             clFlush(compute_.get());
 
@@ -858,6 +862,8 @@ struct OpenCLBackend {
             if constexpr (P::has_colour) {
                 copy(s.colour_mask, out.colour_mask);
                 copy(s.colour_margin, out.colour_margin);
+                copy(s.colour_chroma, out.colour_chroma);
+                copy(s.colour_hue, out.colour_hue);
             }
             if constexpr (P::depth_mixture) {
                 copy(s.depth_mask, out.depth_mask);
@@ -933,7 +939,8 @@ struct OpenCLBackend {
         };
         struct Slot {
             opencl::detail::Staged colour, depth;
-            opencl::detail::Staged colour_mask, colour_margin, depth_mask, depth_margin, fused_mask;
+            opencl::detail::Staged colour_mask, colour_margin, colour_chroma, colour_hue, depth_mask, depth_margin,
+                fused_mask;
             /// Foreground order: the registered planes (colour grid).
             opencl::detail::Staged registered_mm, registered_mask, registered_margin;
             opencl::detail::Event ev_up_colour, ev_up_depth, ev_compute, ev_download;
@@ -941,8 +948,8 @@ struct OpenCLBackend {
             bool registered = false;  ///< this frame downloads the registered planes
             std::vector<opencl::detail::Staged*> outputs()
             {
-                return {&colour_mask,  &colour_margin, &depth_mask,       &depth_margin,
-                        &fused_mask,   &registered_mm, &registered_mask, &registered_margin};
+                return {&colour_mask, &colour_margin,  &colour_chroma,   &colour_hue,       &depth_mask,
+                        &depth_margin, &fused_mask,    &registered_mm,   &registered_mask, &registered_margin};
             }
         };
         /// Device side of one Registration: its table, the pass buffers and
@@ -997,6 +1004,7 @@ struct OpenCLBackend {
             if constexpr (P::fuses) {
                 fuse_kernel_ = kernel("rgbdgmm_fuse_stage");
                 fuse_registered_kernel_ = kernel("rgbdgmm_fuse_registered_stage");
+                count_kernel_ = kernel("rgbdgmm_fusion_count_stage");
             }
             if constexpr (P::has_depth) {
                 scatter_kernel_ = kernel("rgbdgmm_reg_scatter_stage");
@@ -1031,6 +1039,9 @@ struct OpenCLBackend {
             fusion_counter_ = make_buffer(c, CL_MEM_READ_WRITE, host_state_.fusion_counter.size());
             fusion_output_ = make_buffer(c, CL_MEM_READ_WRITE, host_state_.fusion_output.size());
             dummy_ = make_buffer(c, CL_MEM_READ_ONLY, 4);
+            fusion_counts_ = make_buffer(c, CL_MEM_READ_WRITE, 2 * sizeof(cl_uint));
+            // About 256 pixels per counting work-item, in whole groups of 64.
+            count_global_ = round_up((static_cast<std::size_t>(plane_) + 255) / 256, 64);
             clear();
             const std::size_t n = static_cast<std::size_t>(plane_);
             const std::size_t nd = static_cast<std::size_t>(depth_plane_);
@@ -1041,6 +1052,8 @@ struct OpenCLBackend {
                 if (P::has_colour) {
                     s.colour_mask.create(c, download_.get(), n, false);
                     s.colour_margin.create(c, download_.get(), n * sizeof(float), false);
+                    s.colour_chroma.create(c, download_.get(), n * sizeof(float), false);
+                    s.colour_hue.create(c, download_.get(), n * sizeof(float), false);
                 }
                 if (P::depth_mixture) {
                     s.depth_mask.create(c, download_.get(), nd, false);
@@ -1095,12 +1108,14 @@ struct OpenCLBackend {
         std::shared_ptr<opencl::Context> ctx_;
         std::string build_options_;
         opencl::detail::Kernel colour_kernel_, depth_kernel_, fuse_kernel_;
-        opencl::detail::Kernel fuse_registered_kernel_, scatter_kernel_, claim_kernel_, resolve_kernel_,
+        opencl::detail::Kernel fuse_registered_kernel_, count_kernel_, scatter_kernel_, claim_kernel_, resolve_kernel_,
             resolve_depth_kernel_;
         RegBuffers reg_;
         opencl::detail::Queue upload_, compute_, download_;
         MixtureBuffers colour_, depth_;
         opencl::detail::Mem fusion_counter_, fusion_output_, dummy_;
+        opencl::detail::Mem fusion_counts_;  ///< the frame context's two counts (rgbdgmm_fusion_count_stage)
+        std::size_t count_global_ = 64;
         std::vector<Slot> slots_;
         std::uint64_t head_ = 0;
         std::uint64_t tail_ = 0;

@@ -53,12 +53,15 @@ void set_lane(V& v, int l, T value)
 }
 
 /// RGBDGMM_LANES neighbouring pixels of a row as the mixture update takes
-/// them: observations and the lanes that learn, in; labels and margins, out.
+/// them: observations and the lanes that learn, in; labels, margins and
+/// colour evidence, out.
 struct LaneBatch {
     rgbdgmm_vf x[RGBDGMM_MAX_CHANNELS];
     rgbdgmm_vi update;
     rgbdgmm_vi label;
     rgbdgmm_vf margin;
+    rgbdgmm_vf chroma;
+    rgbdgmm_vf hue;
 };
 
 /// The mixture update of pixels [first, first + n) of m, n <= RGBDGMM_LANES:
@@ -71,7 +74,7 @@ void update_lanes(MixtureState& m, int first, int n, const rgbdgmm_mixture_param
     constexpr int L = RGBDGMM_LANES;
     if (n == L) {
         rgbdgmm_mixture_update(m.weight.data(), m.variance.data(), m.mean.data(), m.modes_used.data(), first, m.plane(),
-                               Modes, Channels, b.x, b.update, p, &b.label, &b.margin);
+                               Modes, Channels, b.x, b.update, p, &b.label, &b.margin, &b.chroma, &b.hue);
         return;
     }
     if constexpr (L > 1) {  // with one lane every run is a whole batch
@@ -91,7 +94,8 @@ void update_lanes(MixtureState& m, int first, int n, const rgbdgmm_mixture_param
         each_plane([&](const float* state, float* lanes) { std::memcpy(lanes, state, bytes); });
         std::memcpy(modes, m.modes_used.data() + first, static_cast<std::size_t>(n));
         for (int l = n; l < L; ++l) set_lane(b.update, l, 0);
-        rgbdgmm_mixture_update(weight, variance, mean, modes, 0, L, Modes, Channels, b.x, b.update, p, &b.label, &b.margin);
+        rgbdgmm_mixture_update(weight, variance, mean, modes, 0, L, Modes, Channels, b.x, b.update, p, &b.label, &b.margin,
+                               &b.chroma, &b.hue);
         each_plane([&](float* state, const float* lanes) { std::memcpy(state, lanes, bytes); });
         std::memcpy(m.modes_used.data() + first, modes, static_cast<std::size_t>(n));
     }
@@ -134,6 +138,8 @@ void colour_rows(State& s, const FrameInputs& in, const FrameParams& fp, Result&
             for (int l = 0; l < n; ++l) {
                 out.colour_mask.data[first + l] = static_cast<std::uint8_t>(lane(b.label, l));
                 out.colour_margin.data[first + l] = lane(b.margin, l);
+                out.colour_chroma.data[first + l] = lane(b.chroma, l);
+                out.colour_hue.data[first + l] = lane(b.hue, l);
             }
         });
     }
@@ -167,32 +173,65 @@ void depth_rows(State& s, const FrameInputs& in, const FrameParams& fp, Result& 
 
 }  // namespace RGBDGMM_LANE_ABI
 
-/// Fusion on rows [y0, y1) of the colour frame, from the colour masks and
-/// the depth evidence in the colour frame's grid: the registered planes when
+/// The depth evidence in the colour frame's grid: the registered planes when
 /// the depth foreground was registered, else the depth mixture's own output
-/// and the input depth (same grid).
+/// (same grid).
+inline const Plane<std::uint8_t>& fusion_depth_mask(const Result& out)
+{
+    return out.registered_depth_margin.empty() ? out.depth_mask : out.registered_depth_mask;
+}
+inline const Plane<float>& fusion_depth_margin(const Result& out)
+{
+    return out.registered_depth_margin.empty() ? out.depth_margin : out.registered_depth_margin;
+}
+
+/// The frame context's counts (kernel/fusion.h) over rows [y0, y1) of the
+/// fusion grid; a parallel backend sums its bands' counts.
+struct FusionCounts {
+    unsigned colour_only = 0;
+    unsigned readings = 0;
+    FusionCounts& operator+=(const FusionCounts& o)
+    {
+        colour_only += o.colour_only;
+        readings += o.readings;
+        return *this;
+    }
+    float share() const { return rgbdgmm_fusion_share(colour_only, readings); }
+};
+
+inline FusionCounts fusion_counts(const Result& out, int y0, int y1)
+{
+    const Plane<float>& depth_margin = fusion_depth_margin(out);
+    const std::size_t begin = static_cast<std::size_t>(y0) * out.fused_mask.width;
+    const std::size_t end = static_cast<std::size_t>(y1) * out.fused_mask.width;
+    FusionCounts c;
+    for (std::size_t p = begin; p < end; ++p) {
+        c.readings += static_cast<unsigned>(rgbdgmm_fusion_has_reading(depth_margin.data[p]));
+        c.colour_only += static_cast<unsigned>(rgbdgmm_fusion_colour_only(out.colour_mask.data[p], depth_margin.data[p]));
+    }
+    return c;
+}
+
+/// Fusion on rows [y0, y1) of the colour frame, from the colour stage's
+/// output, the depth evidence in the same grid and the frame's share.
 template <class P>
-void fuse_rows(State& s, const FrameInputs& in, Result& out, int y0, int y1)
+void fuse_rows(State& s, const FrameInputs& in, Result& out, float share, int y0, int y1)
 {
     const int width = out.fused_mask.width;
     const bool registered = !out.registered_depth_margin.empty();
-    const Plane<std::uint8_t>& depth_mask = registered ? out.registered_depth_mask : out.depth_mask;
-    const Plane<float>& depth_margin = registered ? out.registered_depth_margin : out.depth_margin;
+    const Plane<std::uint8_t>& depth_mask = fusion_depth_mask(out);
+    const Plane<float>& depth_margin = fusion_depth_margin(out);
     for (int y = y0; y < y1; ++y) {
         for (int x = 0; x < width; ++x) {
             const int p = y * width + x;
-            rgbdgmm_fusion_input f;
-            const int colour_label = out.colour_mask.data[p];
-            f.colour = colour_label == RGBDGMM_LABEL_FOREGROUND;
-            f.colour_shadow = colour_label != RGBDGMM_LABEL_FOREGROUND && colour_label != RGBDGMM_LABEL_BACKGROUND;
-            f.colour_margin = out.colour_margin.data[p];
-            f.depth_margin = depth_margin.data[p];
-            f.depth_valid = f.depth_margin >= 0.0f;
-            f.depth = depth_mask.data[p] == RGBDGMM_LABEL_FOREGROUND;
+            float mm;
             if (registered)
-                f.depth_mm = out.registered_depth_mm.data[p];
+                mm = out.registered_depth_mm.data[p];
             else
-                load_depth_mm<typename P::depth_layout>(in.depth, x, y, &f.depth_mm);
+                load_depth_mm<typename P::depth_layout>(in.depth, x, y, &mm);
+            const rgbdgmm_fusion_input f =
+                rgbdgmm_fusion_make_input(out.colour_mask.data[p], out.colour_margin.data[p], out.colour_chroma.data[p],
+                                          out.colour_hue.data[p], depth_mask.data[p], depth_margin.data[p], mm, share);
             rgbdgmm_fusion_state st;
             st.counter = s.fusion_counter[p];
             st.output = s.fusion_output[p];
@@ -204,13 +243,15 @@ void fuse_rows(State& s, const FrameInputs& in, Result& out, int y0, int y1)
     }
 }
 
-/// The fused output of rows [y0, y1): fusion, or a copy of the one mask.
+/// The fused output of rows [y0, y1): fusion with the frame's share (from
+/// fusion_counts over the whole frame), or a copy of the one mask.
 template <class P>
-void output_rows(State& s, const FrameInputs& in, Result& out, int y0, int y1)
+void output_rows(State& s, const FrameInputs& in, Result& out, float share, int y0, int y1)
 {
     if constexpr (P::fuses) {
-        fuse_rows<P>(s, in, out, y0, y1);
+        fuse_rows<P>(s, in, out, share, y0, y1);
     } else {
+        (void)share;
         const Plane<std::uint8_t>& only = P::has_colour ? out.colour_mask : out.depth_mask;
         const std::size_t begin = static_cast<std::size_t>(y0) * only.width;
         const std::size_t end = static_cast<std::size_t>(y1) * only.width;
@@ -219,14 +260,23 @@ void output_rows(State& s, const FrameInputs& in, Result& out, int y0, int y1)
     }
 }
 
-/// Every stage of one frame on rows [y0, y1), for inputs whose colour and
-/// depth frames share one pixel grid.
+/// The mixture stages on rows [y0, y1), for inputs whose colour and depth
+/// frames share one pixel grid.
 template <class P>
-void frame_rows(State& s, const FrameInputs& in, const FrameParams& fp, Result& out, int y0, int y1)
+void mixture_rows(State& s, const FrameInputs& in, const FrameParams& fp, Result& out, int y0, int y1)
 {
     if constexpr (P::has_colour) colour_rows<P>(s, in, fp, out, y0, y1);
     if constexpr (P::depth_mixture) depth_rows<P>(s, in, fp, out, y0, y1);
-    output_rows<P>(s, in, out, y0, y1);
+}
+
+/// The frame's share for fusion, 0 when nothing is fused.
+template <class P>
+float frame_share(const Result& out, int height)
+{
+    if constexpr (P::fuses) return fusion_counts(out, 0, height).share();
+    (void)out;
+    (void)height;
+    return 0.0f;
 }
 
 }  // namespace scalar
@@ -246,7 +296,8 @@ struct ScalarBackend {
         /// All stages, colour and depth on one grid.
         void process(const FrameInputs& in, const FrameParams& fp, Result& out)
         {
-            scalar::frame_rows<P>(state_, in, fp, out, 0, height_);
+            scalar::mixture_rows<P>(state_, in, fp, out, 0, height_);
+            fuse(in, out);
         }
         /// Registered pipelines, in two halves around the registration: the
         /// mixtures (each on its own grid), then fusion in the colour grid.
@@ -255,7 +306,10 @@ struct ScalarBackend {
             if constexpr (P::has_colour) scalar::colour_rows<P>(state_, in, fp, out, 0, height_);
             if constexpr (P::depth_mixture) scalar::depth_rows<P>(state_, in, fp, out, 0, state_.depth.height);
         }
-        void fuse(const FrameInputs& in, Result& out) { scalar::output_rows<P>(state_, in, out, 0, height_); }
+        void fuse(const FrameInputs& in, Result& out)
+        {
+            scalar::output_rows<P>(state_, in, out, scalar::frame_share<P>(out, height_), 0, height_);
+        }
         const State& state() const { return state_; }
         void set_state(const State& s) { state_ = s; }
         void clear() { state_.clear(); }

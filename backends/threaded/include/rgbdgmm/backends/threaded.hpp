@@ -189,7 +189,8 @@ struct ThreadedBackend {
         /// Every stage, colour and depth on one grid.
         void process(const FrameInputs& in, const FrameParams& fp, Result& out)
         {
-            on_bands(height_, [&](int y0, int y1) { scalar::frame_rows<P>(state_, in, fp, out, y0, y1); });
+            on_bands(height_, [&](int y0, int y1) { scalar::mixture_rows<P>(state_, in, fp, out, y0, y1); });
+            fuse(in, out);
         }
         /// Foreground order (segmenter.hpp's engine contract): mixtures, the
         /// registration passes, fusion on the registered planes.
@@ -215,10 +216,8 @@ struct ThreadedBackend {
                 }
             });
             on_bands(reg.colour_height(), [&](int y0, int y1) { nearest_rows(reg, y0, y1, true); });
-            on_bands(reg.colour_height(), [&](int y0, int y1) {
-                resolve_rows(reg, out, y0, y1);
-                scalar::output_rows<P>(state_, in, out, y0, y1);
-            });
+            on_bands(reg.colour_height(), [&](int y0, int y1) { resolve_rows(reg, out, y0, y1); });
+            fuse(in, out);
         }
         /// Raw-depth order (segmenter.hpp's engine contract): registers
         /// in.depth into the colour grid, then every stage of process().
@@ -232,8 +231,9 @@ struct ThreadedBackend {
             const FrameInputs registered{in.colour, depth};
             on_bands(reg.colour_height(), [&](int y0, int y1) {
                 resolve_depth_rows(reg, y0, y1);
-                scalar::frame_rows<P>(state_, registered, fp, out, y0, y1);
+                scalar::mixture_rows<P>(state_, registered, fp, out, y0, y1);
             });
+            fuse(registered, out);
         }
         const State& state() const { return state_; }
         void set_state(const State& s) { state_ = s; }
@@ -241,6 +241,23 @@ struct ThreadedBackend {
         int threads() const { return pool_.threads(); }
 
     private:
+        /// Fusion on the colour grid's bands, after the frame's counts are
+        /// summed over every band (integers: the sum has no order to keep).
+        void fuse(const FrameInputs& in, Result& out)
+        {
+            float share = 0.0f;
+            if constexpr (P::fuses) {
+                const int bands = band_count(height_);
+                std::vector<scalar::FusionCounts> counts(static_cast<std::size_t>(bands));
+                pool_.run(bands, [&](int b) {
+                    counts[static_cast<std::size_t>(b)] = scalar::fusion_counts(out, cut(height_, bands, b), cut(height_, bands, b + 1));
+                });
+                scalar::FusionCounts total;
+                for (const scalar::FusionCounts& c : counts) total += c;
+                share = total.share();
+            }
+            on_bands(height_, [&](int y0, int y1) { scalar::output_rows<P>(state_, in, out, share, y0, y1); });
+        }
         static int resolve_threads(int requested)
         {
             if (requested < 0) throw std::invalid_argument("rgbdgmm: ThreadedBackend: threads = " + std::to_string(requested) +
