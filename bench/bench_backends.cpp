@@ -218,6 +218,9 @@ void register_all(const std::string& name, const typename Backend::Options& opti
     benchmark::RegisterBenchmark((name + "/colour").c_str(), BM_Segmenter<Colour, Backend>, options)->UseRealTime()->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark((name + "/depth").c_str(), BM_Segmenter<Depth, Backend>, options)->UseRealTime()->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark((name + "/fused").c_str(), BM_Segmenter<Fused, Backend>, options)->UseRealTime()->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark((name + "/fused_chroma").c_str(), BM_Segmenter<FusedChroma, Backend>, options)
+        ->UseRealTime()
+        ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark((name + "/fused_kinect_foreground").c_str(), BM_Registered<Fused, Backend>,
                                  RegistrationOrder::foreground, options)
         ->UseRealTime()

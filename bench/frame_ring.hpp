@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cross_check.hpp"
+#include "rgbdgmm/fusion.hpp"
 
 namespace bench {
 
@@ -22,6 +23,8 @@ constexpr int Warmup = 60;
 using Colour = rgbdgmm::Policy<rgbdgmm::Mixtures<5>, rgbdgmm::ColourBgr8, rgbdgmm::NoDepth>;
 using Depth = rgbdgmm::Policy<rgbdgmm::Mixtures<5>, rgbdgmm::NoColour, rgbdgmm::Depth16>;
 using Fused = rgbdgmm::Policy<rgbdgmm::Mixtures<5>, rgbdgmm::ColourBgr8, rgbdgmm::Depth16>;
+/// The tool's default rule (its frame-context pass included), next to List 1.
+using FusedChroma = rgbdgmm::Policy<rgbdgmm::Mixtures<5>, rgbdgmm::ColourBgr8, rgbdgmm::Depth16, rgbdgmm::ChromaFusion>;
 
 class FrameRing {
 public:

@@ -4,6 +4,7 @@
 // built-in scenes: the best rule must beat List 1 on both camouflage presets.
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -92,6 +93,67 @@ TEST_CASE("MarginFusion: without a depth reading only a strong colour claim coun
     CHECK(fuse_once<rgbdgmm::MarginFusion>(no_reading(1, 4.0f)) == 1);
     // The margin test does not create a foreground colour never claimed.
     CHECK(fuse_once<rgbdgmm::MarginFusion>(no_reading(0, 50.0f)) == 0);
+}
+
+namespace {
+// The same pixel with the colour evidence and the frame context set.
+rgbdgmm_fusion_input tinted(rgbdgmm_fusion_input in, float chroma, float hue, float share)
+{
+    in.colour_chroma = chroma;
+    in.colour_hue = hue;
+    in.colour_only_share = share;
+    return in;
+}
+}  // namespace
+
+TEST_CASE("ChromaFusion: depth vetoes only what a change of light explains")
+{
+    using R = rgbdgmm::ChromaFusion;
+    // With no colour evidence and a still frame it decides as the margin rule.
+    check_shared_rules<R>();
+    CHECK(fuse_once<R>(no_reading(1, 3.9f)) == 0);
+    CHECK(fuse_once<R>(no_reading(1, 4.0f)) == 1);
+    // Against a depth background a change of colour stands (an object depth
+    // cannot resolve), a change of brightness alone does not.
+    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.1f), 0.5f, 0.0f, 0.0f)) == 1);
+    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.1f), 0.49f, 1.0f, 0.0f)) == 0);
+    CHECK(fuse_once<R>(tinted(seen(1, 40.0f, 0.1f), 0.0f, 0.0f, 0.0f)) == 0);
+    // Colour evidence never creates a foreground colour did not claim.
+    CHECK(fuse_once<R>(tinted(seen(0, 2.0f, 0.1f), 50.0f, 1.0f, 0.0f)) == 0);
+    CHECK(fuse_once<R>(tinted(no_reading(0, 2.0f), 50.0f, 1.0f, 0.0f)) == 0);
+    // Without a reading a change of colour counts even when the margin is small.
+    CHECK(fuse_once<R>(tinted(no_reading(1, 1.0f), 1.0f, 0.0f, 0.0f)) == 1);
+    // While the frame is being relit (share above 154/1024) only a hue turn
+    // of tan^2 >= 32/1024 counts, in the noise band and without a reading too.
+    const float relit = 0.2f;
+    const float hue_min = 32.0f / 1024.0f;
+    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.1f), 3.0f, 0.0312f, relit)) == 0);
+    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.1f), 3.0f, hue_min, relit)) == 1);
+    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.1f), 0.4f, 1.0f, relit)) == 0);
+    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.7f), 0.0f, 0.0f, 0.0f)) == 1);
+    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.7f), 0.0f, 0.0f, relit)) == 0);
+    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.7f), 1.0f, 0.5f, relit)) == 1);
+    CHECK(fuse_once<R>(tinted(no_reading(1, 100.0f), 0.0f, 0.0f, relit)) == 0);
+    CHECK(fuse_once<R>(tinted(no_reading(1, 100.0f), 2.0f, 0.1f, relit)) == 1);
+    // The share must exceed the limit: at it, the frame counts as still.
+    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.1f), 3.0f, 0.0f, 154.0f / 1024.0f)) == 1);
+    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.1f), 3.0f, 0.0f, std::nextafter(154.0f / 1024.0f, 1.0f))) == 0);
+    // A clear depth foreground wins however relit the frame.
+    CHECK(fuse_once<R>(tinted(seen(0, 0.0f, 1.0f), 0.0f, 0.0f, 1.0f)) == 1);
+    // Before colour has a background mode nothing is known (FLT_MAX): its claim counts.
+    CHECK(fuse_once<R>(tinted(seen(1, RGBDGMM_FLT_MAX, 0.1f), RGBDGMM_FLT_MAX, RGBDGMM_FLT_MAX, relit)) == 1);
+    // No memory: a zero counter and the output stored.
+    rgbdgmm_fusion_state st{-3, 1};
+    const rgbdgmm_fusion_input in = tinted(seen(1, 2.0f, 0.1f), 0.0f, 0.0f, 0.0f);
+    CHECK(R::fuse(&in, &st) == 0);
+    CHECK(st.counter == 0);
+    CHECK(st.output == 0);
+    // The OpenCL text: its definition and exactly these thresholds.
+    const std::string src = R::opencl_source();
+    CHECK(src.find("RGBDGMM_INLINE int rgbdgmm_fuse_chroma(") != std::string::npos);
+    CHECK(src.find("(16.0f / 16.0f), (8.0f / 16.0f), (64.0f / 16.0f), (8.0f / 16.0f), (32.0f / 1024.0f), "
+                   "(154.0f / 1024.0f))") != std::string::npos);
+    CHECK(std::string(R::name) == "chroma");
 }
 
 TEST_CASE("Fusion rules keep the per-pixel state within its stored range")

@@ -62,9 +62,10 @@ double ray_sphere(Vec3 o, Vec3 d, Vec3 c, double r, double& clearance)
 TEST_CASE("synth: presets are listed and unknown names are refused")
 {
     const auto names = preset_names();
-    CHECK(names.size() == 9);
+    CHECK(names.size() == 12);
     for (const char* n : {"ordinary", "challenging", "illumination", "colour_camouflage", "depth_camouflage",
-                          "intermittent", "out_of_range", "shadows", "bootstrapping"}) {
+                          "intermittent", "out_of_range", "shadows", "bootstrapping", "wall_panel",
+                          "double_camouflage", "panel_light_switch"}) {
         bool found = false;
         for (const auto& s : names) found = found || s == n;
         CHECK_MESSAGE(found, n);
@@ -364,4 +365,111 @@ TEST_CASE("synth: odd resolutions")
     }
     CHECK_THROWS_AS(Scene(small("ordinary", 0, 5)), std::invalid_argument);
     CHECK_THROWS_AS(Scene(small("ordinary", 8, 8)).render(100000), std::out_of_range);
+}
+
+namespace {
+
+/// The scene without its foreground props: what lies behind them.
+SceneDescription without_foreground_props(SceneDescription d)
+{
+    std::vector<Prop> kept;
+    for (const Prop& p : d.props)
+        if (!p.foreground) kept.push_back(p);
+    d.props = kept;
+    return d;
+}
+
+/// Checks that wherever the depth camera sees the moving panel, its depth
+/// lies 0.5-2 sigma_z(wall) in front of the wall behind it, at 2.5-4.5 m;
+/// returns how many pixels it checked.
+int check_panel_band(const SceneDescription& d)
+{
+    SceneConfig cfg;
+    cfg.width = 64;
+    cfg.height = 48;
+    const Scene scene(cfg, d);
+    const Scene behind(cfg, without_foreground_props(d));
+    int checked = 0;
+    for (int f = 70; f < scene.frame_count(); f += 15)
+        for (int y = 0; y < cfg.height; y += 2)
+            for (int x = 0; x < cfg.width; x += 2) {
+                const RayQuery panel = scene.trace_depth(f, x, y);
+                if (!panel.hit || !panel.foreground) continue;
+                const RayQuery wall = behind.trace_depth(f, x, y);
+                REQUIRE(wall.hit);
+                const double z_wall = scene.ir_z(wall.point);
+                const double sigma = family_sigma_coefficient * z_wall * z_wall;
+                const double gap = (z_wall - scene.ir_z(panel.point)) / sigma;
+                CAPTURE(f);
+                CAPTURE(x);
+                CAPTURE(y);
+                CHECK(z_wall >= 2.5);
+                CHECK(z_wall <= 4.5);
+                CHECK(gap >= 0.5);
+                CHECK(gap <= 2.0);
+                ++checked;
+            }
+    return checked;
+}
+
+}  // namespace
+
+TEST_CASE("synth: true depth camouflage puts its panel 0.5-2 sigma_z in front of the wall")
+{
+    for (const char* name : {"wall_panel", "double_camouflage", "panel_light_switch"}) {
+        CAPTURE(name);
+        CHECK(check_panel_band(make_preset(name)) > 30);
+        for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+            CAPTURE(seed);
+            CHECK(check_panel_band(make_family_scene(name, seed)) > 5);
+        }
+    }
+}
+
+TEST_CASE("synth: panels differ from the wall in hue, or wear its paint where camouflaged in both")
+{
+    for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+        CAPTURE(seed);
+        for (const char* name : {"wall_panel", "double_camouflage", "panel_light_switch"}) {
+            const SceneDescription d = make_family_scene(name, seed);
+            const Vec3 wall = d.materials[static_cast<std::size_t>(d.room.back)].base;
+            const Prop& panel = d.props.back();
+            REQUIRE(panel.foreground);
+            const Material& m = d.materials[static_cast<std::size_t>(panel.solid.material)];
+            if (std::string(name) == "double_camouflage") {
+                CHECK(m.base.x == wall.x);
+                CHECK(m.base.y == wall.y);
+                CHECK(m.base.z == wall.z);
+            } else {
+                CHECK(detail::seen_hue_angle(m.base, wall) >= 0.14);
+            }
+        }
+    }
+}
+
+TEST_CASE("synth: the randomised family is a pure function of (category, seed)")
+{
+    SceneConfig cfg;
+    cfg.width = 40;
+    cfg.height = 30;
+    for (const std::string& c : family_categories()) {
+        CAPTURE(c);
+        const Scene a(cfg, make_family_scene(c, 3));
+        const Scene b(cfg, make_family_scene(c, 3));
+        const Scene other(cfg, make_family_scene(c, 4));
+        const SceneDescription& d = a.description();
+        CHECK(d.warmup_frames == 60);
+        CHECK(a.frame_count() == 160);
+        const SyntheticFrame fa = a.render(120), fb = b.render(120), fo = other.render(120);
+        CHECK(fa.bgr == fb.bgr);
+        CHECK(fa.depth_mm == fb.depth_mm);
+        CHECK(fa.ground_truth == fb.ground_truth);
+        CHECK(fa.bgr != fo.bgr);  // another seed, another scene
+        for (int i : {0, 30, 59}) {
+            int fg = 0;
+            for (std::uint8_t v : a.render(i).ground_truth) fg += v == label::foreground;
+            CHECK(fg == 0);
+        }
+    }
+    CHECK_THROWS_AS(make_family_scene("no_such_category", 1), std::invalid_argument);
 }

@@ -65,7 +65,7 @@ const char* segment_help()
            "                   input has depth, rgb otherwise) or augmented (one 4-channel B,G,R,D mixture)\n"
            "  --mixtures 3|5   Gaussians per pixel (default 5)\n"
            "  --fusion NAME    fusion rule of --modality fused: list1 (List 1 of the paper, K = 3),\n"
-           "                   veto, margin (rgbdgmm/fusion.hpp; default margin, the best there);\n"
+           "                   veto, margin, chroma (rgbdgmm/fusion.hpp; default chroma, the best there);\n"
            "                   refused with any other modality\n"
            "  --calibration F  calibration YAML (rgbdgmm/opencv/calibration.hpp) relating the depth\n"
            "                   camera to the colour camera: depth is registered into the colour frame\n"

@@ -132,9 +132,9 @@ struct ChromaRule {
 
 /// Depth as MarginFusion reads it; against a depth background colour counts
 /// where its chroma is at least half its threshold distance, and while more
-/// than 15 % of the frame is being relit, only where its hue turns by more
-/// than about 8 degrees (tan^2 >= 20/1024).
-struct ChromaFusion : ChromaRule<16, 8, 64, 8, 20, 154> {
+/// than 15 % of the frame is being relit, only where its hue turns by about
+/// 10 degrees or more (tan^2 >= 32/1024).
+struct ChromaFusion : ChromaRule<16, 8, 64, 8, 32, 154> {
     static constexpr const char* name = "chroma";
 };
 

@@ -46,14 +46,14 @@
           const int hue_change = in->colour && !(in->colour_chroma < chroma_min) &&                           \
                                  (!relit || !(in->colour_hue < hue_min));                                     \
           int out;                                                                                            \
-          if (!in->depth_valid)                                                                               \
-              out = (in->colour && !(in->colour_margin < colour_alone)) || hue_change;                        \
-          else if (!(in->depth_margin < depth_foreground))                                                    \
+          if (in->depth_valid && !(in->depth_margin < depth_foreground))                                      \
               out = 1;                                                                                        \
-          else if (!(in->depth_margin < depth_veto))                                                          \
-              out = in->colour;                                                                               \
-          else                                                                                                \
+          else if (relit || (in->depth_valid && in->depth_margin < depth_veto))                               \
               out = hue_change;                                                                               \
+          else if (!in->depth_valid)                                                                          \
+              out = (in->colour && !(in->colour_margin < colour_alone)) || hue_change;                        \
+          else                                                                                                \
+              out = in->colour;                                                                               \
           s->counter = 0;                                                                                     \
           s->output = out;                                                                                    \
           return out;                                                                                         \

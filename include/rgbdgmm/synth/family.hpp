@@ -139,7 +139,7 @@ inline WallPanel random_wall_panel(Draws& r, double back, double sigma_coefficie
     w.centre_y = r.uniform(0.3 + 0.5 * w.height, 1.9 - 0.5 * w.height);
     // Camera depth differences are the offset stretched by up to ~1.3 at the
     // image's corners (the rig looks 10 degrees down): stay inside 0.5-2.
-    w.offset = r.uniform(0.6, 1.5) * sigma_coefficient * back * back;
+    w.offset = r.uniform(0.75, 1.5) * sigma_coefficient * back * back;
     const bool rightwards = r.chance(0.5);
     const double reach = 0.45 * back;  // about the half-width the camera sees
     w.x0 = rightwards ? -reach - 0.5 * w.width : reach + 0.5 * w.width;
@@ -173,7 +173,8 @@ inline SceneDescription make_family_scene(const std::string& category, std::uint
     d.default_frames = 160;
     const bool panel = category == "wall_panel" || category == "double_camouflage" || category == "panel_light_switch";
     const bool bare = panel || category == "colour_camouflage" || category == "near_wall";
-    const double back = panel ? r.uniform(2.5, 4.4) : r.uniform(2.8, 4.4);
+    // Panels: the wall's camera depth (the rig looks 10 degrees down) stays in 2.5-4.5 m.
+    const double back = panel ? r.uniform(2.65, 4.3) : r.uniform(2.8, 4.4);
     const RoomMaterials m = base_room(d, back, !bare);
     const Vec3 wall = d.materials[static_cast<std::size_t>(m.back)].base;
 
