@@ -62,6 +62,10 @@ add_test(NAME ci_setup_without_sudo COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ci_
     ${PROJECT_SOURCE_DIR}/.ci/setup ${CMAKE_CURRENT_BINARY_DIR}/ci_setup_without_sudo)
 # The cross-checks' comparator reports one flipped bit, where it is.
 rgbdgmm_add_test(comparator test_comparator.cpp)
+if(TARGET rgbdgmm::opencl)
+    # The pipelined OpenCL model against the scalar one after every frame.
+    rgbdgmm_add_test(pipeline_state test_pipeline_state.cpp LIBS rgbdgmm::opencl)
+endif()
 
 # A translation unit built with fast-math must stop with config.hpp's #error.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")

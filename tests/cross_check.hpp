@@ -10,7 +10,9 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "rgbdgmm/rgbdgmm.hpp"
@@ -137,6 +139,8 @@ Result make_result(int w, int h)
     if constexpr (P::has_colour) {
         r.colour_mask = Plane<std::uint8_t>(w, h);
         r.colour_margin = Plane<float>(w, h);
+        r.colour_chroma = Plane<float>(w, h);
+        r.colour_hue = Plane<float>(w, h);
     }
     if constexpr (P::depth_mixture) {
         r.depth_mask = Plane<std::uint8_t>(w, h);
@@ -290,19 +294,117 @@ bool compare_result_plane(const Plane<T>& a, const Plane<T>& b, const char* name
                          1, false, report);
 }
 
-/// Every mask and margin, and the registered planes (empty unless the
-/// depth foreground was registered).
+namespace detail {
+
+/// Converts to anything: an aggregate can be initialised from as many of
+/// these as it has members, and not from more.
+struct any_field {
+    template <class T>
+    operator T() const;
+};
+
+template <class T, std::size_t... I>
+constexpr auto initialisable(std::index_sequence<I...>, int) -> decltype(T{(static_cast<void>(I), any_field{})...}, true)
+{
+    return true;
+}
+template <class T, std::size_t... I>
+constexpr bool initialisable(std::index_sequence<I...>, ...)
+{
+    return false;
+}
+
+/// The largest n <= N that initialises T: counting down, so no partial
+/// initialisation is ever formed (Clang warns of missing initialisers).
+template <class T, std::size_t N = 16>
+constexpr int member_count()
+{
+    if constexpr (N == 0 || initialisable<T>(std::make_index_sequence<N>{}, 0))
+        return static_cast<int>(N);
+    else
+        return member_count<T, N - 1>();
+}
+
+/// An aggregate's members as a tuple of references (const for a const one),
+/// in declaration order; a template, so only the branch for its count is
+/// compiled.
+template <class R>
+auto members_of(R& r)
+{
+    constexpr int n = member_count<R>();
+    static_assert(n >= 8 && n <= 12, "xcheck::members_of: give this count of members its line");
+    if constexpr (n == 8) {
+        auto& [a, b, c, d, e, f, g, h] = r;
+        return std::tie(a, b, c, d, e, f, g, h);
+    } else if constexpr (n == 9) {
+        auto& [a, b, c, d, e, f, g, h, i] = r;
+        return std::tie(a, b, c, d, e, f, g, h, i);
+    } else if constexpr (n == 10) {
+        auto& [a, b, c, d, e, f, g, h, i, j] = r;
+        return std::tie(a, b, c, d, e, f, g, h, i, j);
+    } else if constexpr (n == 11) {
+        auto& [a, b, c, d, e, f, g, h, i, j, k] = r;
+        return std::tie(a, b, c, d, e, f, g, h, i, j, k);
+    } else {
+        auto& [a, b, c, d, e, f, g, h, i, j, k, l] = r;
+        return std::tie(a, b, c, d, e, f, g, h, i, j, k, l);
+    }
+}
+
+template <class T>
+struct is_plane : std::false_type {};
+template <class T>
+struct is_plane<Plane<T>> : std::true_type {};
+
+/// The member's name where it is one of these, else its position: the
+/// report stays readable without a list to keep in step with Result.
+inline std::string member_name(const Result& r, const void* member, std::size_t index)
+{
+    const std::pair<const void*, const char*> known[] = {
+        {&r.colour_mask, "colour_mask"},
+        {&r.depth_mask, "depth_mask"},
+        {&r.fused_mask, "fused_mask"},
+        {&r.colour_margin, "colour_margin"},
+        {&r.colour_chroma, "colour_chroma"},
+        {&r.colour_hue, "colour_hue"},
+        {&r.depth_margin, "depth_margin"},
+        {&r.registered_depth_mask, "registered_depth_mask"},
+        {&r.registered_depth_margin, "registered_depth_margin"},
+        {&r.registered_depth_mm, "registered_depth_mm"},
+    };
+    for (const auto& k : known)
+        if (k.first == member) return k.second;
+    return "Result member " + std::to_string(index);
+}
+
+template <class Tuple, std::size_t... I>
+int compare_members(const Result& a, const Result& b, std::string& report, std::index_sequence<I...>)
+{
+    const auto ta = members_of(a);
+    const auto tb = members_of(b);
+    static_assert((is_plane<std::decay_t<std::tuple_element_t<I, Tuple>>>::value && ...),
+                  "xcheck::compare_result compares Plane members only; compare this new member by hand");
+    int differing = 0;
+    ((differing += !compare_result_plane(std::get<I>(ta), std::get<I>(tb),
+                                         member_name(a, &std::get<I>(ta), I).c_str(), report)),
+     ...);
+    return differing;
+}
+
+}  // namespace detail
+
+/// How many members Result has; every one is a plane that compare_result
+/// compares.
+constexpr int result_planes = detail::member_count<Result>();
+
+/// Every plane of the results, whatever planes Result has (masks, margins,
+/// the registered planes, which are empty unless depth was registered).
+/// Returns false and appends to `report` where any differs.
 inline bool compare_result(const Result& a, const Result& b, std::string& report)
 {
-    bool ok = compare_result_plane(a.colour_mask, b.colour_mask, "colour_mask", report);
-    ok &= compare_result_plane(a.depth_mask, b.depth_mask, "depth_mask", report);
-    ok &= compare_result_plane(a.fused_mask, b.fused_mask, "fused_mask", report);
-    ok &= compare_result_plane(a.colour_margin, b.colour_margin, "colour_margin", report);
-    ok &= compare_result_plane(a.depth_margin, b.depth_margin, "depth_margin", report);
-    ok &= compare_result_plane(a.registered_depth_mask, b.registered_depth_mask, "registered_depth_mask", report);
-    ok &= compare_result_plane(a.registered_depth_margin, b.registered_depth_margin, "registered_depth_margin", report);
-    ok &= compare_result_plane(a.registered_depth_mm, b.registered_depth_mm, "registered_depth_mm", report);
-    return ok;
+    using Members = decltype(detail::members_of(a));
+    return detail::compare_members<Members>(a, b, report,
+                                            std::make_index_sequence<std::tuple_size_v<Members>>{}) == 0;
 }
 
 /// Calls f(type_tag<P>{}) for each P.
@@ -326,6 +428,16 @@ void for_each_layout(F&& f)
                   Policy<Mixtures<M>, AugmentedBgrd, DepthMetres32>>(f);
 }
 
+/// What a rule's name leaves out: Hysteresis<K>'s K.
+template <class Rule>
+struct rule_suffix {
+    static std::string text() { return ""; }
+};
+template <int K>
+struct rule_suffix<Hysteresis<K>> {
+    static std::string text() { return "<" + std::to_string(K) + ">"; }
+};
+
 template <class P>
 std::string policy_name()
 {
@@ -339,6 +451,7 @@ std::string policy_name()
     if constexpr (std::is_same_v<typename P::depth_layout, Depth16>) s += "+Depth16";
     if constexpr (std::is_same_v<typename P::depth_layout, DepthMetres32>) s += "+DepthMetres32";
     if constexpr (std::is_same_v<typename P::depth_layout, NoDepth>) s += "+NoDepth";
+    if constexpr (P::fuses) s += std::string(" fusion ") + P::fusion::name + rule_suffix<typename P::fusion>::text();
     return s;
 }
 

@@ -1,7 +1,7 @@
 // Registration on every backend: calibrated Segmenters (depth from its own
 // camera, registered into the colour frame) on the scalar reference, the
 // threaded backend (1, 2 and 7 threads) and OpenCL, in both orders, with the
-// crack fill on and off. After every frame the whole state, every mask and
+// crack fill on and off, and with every fusion rule. After every frame the whole state, every mask and
 // margin and the registered planes must equal the scalar backend's byte for
 // byte.
 #include <doctest/doctest.h>
@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "cross_check.hpp"
+#include "fusion_rules.hpp"
 #include "rgbdgmm/backends/threaded.hpp"
 #ifdef RGBDGMM_TEST_OPENCL
 #include "rgbdgmm/backends/opencl.hpp"
@@ -173,6 +174,16 @@ TEST_CASE("registration, 37x19 depth -> 41x23 colour: every backend equals the s
     both_orders_both_fills<Fused32>(c, 80, "odd");
     for (bool fill : {true, false}) CHECK(cross_check<Augmented16>(c, RegistrationOrder::raw_depth, fill, 80, "odd"));
     MESSAGE("odd calibration: " << seconds_since(t0) << " s");
+}
+
+TEST_CASE("registration, every fusion rule: every backend equals the scalar reference")
+{
+    const Calibration c = odd_calibration();
+    AllFusionRules::for_each([&](auto tag) {
+        using P = Policy<Mixtures<2>, ColourBgr8, DepthMetres32, typename decltype(tag)::type>;
+        for (RegistrationOrder order : {RegistrationOrder::foreground, RegistrationOrder::raw_depth})
+            CHECK(cross_check<P>(c, order, true, 80, "odd"));
+    });
 }
 
 TEST_CASE("registration, Kinect v1 default 640x480: every backend equals the scalar reference")
