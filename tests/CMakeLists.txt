@@ -101,6 +101,8 @@ else()
     rgbdgmm_add_test(backends test_backends.cpp LIBS rgbdgmm::threaded)
     rgbdgmm_add_test(registration_backends test_registration_backends.cpp LIBS rgbdgmm::threaded)
 endif()
+# The other M and every fusion rule: a second translation unit, compiled in parallel.
+target_sources(test_backends PRIVATE test_backends_matrix.cpp)
 # The lane count never changes a byte: the scalar backend's digest of every
 # cross-check run, built one lane wide, 8 lanes wide at the x86-64 baseline
 # (SSE2, so each lane vector spans two registers), and with this build's own
