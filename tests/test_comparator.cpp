@@ -135,5 +135,7 @@ TEST_CASE("comparator: one flipped bit in any plane a result carries is reported
     flipped_is_reported(&Result::depth_mask, "depth_mask");
     flipped_is_reported(&Result::fused_mask, "fused_mask");
     flipped_is_reported(&Result::colour_margin, "colour_margin");
+    flipped_is_reported(&Result::colour_chroma, "colour_chroma");
+    flipped_is_reported(&Result::colour_hue, "colour_hue");
     flipped_is_reported(&Result::depth_margin, "depth_margin");
 }
