@@ -432,6 +432,7 @@ TEST_CASE("tool: a --dump-state that fails to write loses neither timing nor met
     INFO(r.err);
     CHECK(r.status == 1);
     CHECK(r.err.find("state file " + state.string()) != std::string::npos);
+    CHECK(r.err.find("timing.json are written") != std::string::npos);
     CHECK(fs::is_regular_file(out / "timing.json"));
     CHECK(fs::is_regular_file(out / "metrics.json"));
     CHECK(!fs::exists(fs::symlink_status(partial)));

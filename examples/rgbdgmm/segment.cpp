@@ -289,7 +289,14 @@ int run_segment(int argc, char** argv)
     write_timing(o.out / "timing.json", t);
     // Last, so that a failed save (a full disk) loses none of the above;
     // save_state writes through a temporary file it removes on failure.
-    if (!o.dump_state.empty()) rgbdgmm::save_state(seg->state(), o.dump_state);
+    if (!o.dump_state.empty()) {
+        try {
+            rgbdgmm::save_state(seg->state(), o.dump_state);
+        } catch (const std::exception& e) {
+            throw std::runtime_error("--dump-state: " + std::string(e.what()) + "; the masks, metrics and " +
+                                     (o.out / "timing.json").string() + " are written");
+        }
+    }
 
     if (!o.quiet) {
         std::printf("%s: %d frames %dx%d, %s, segmentation %.3f s = %.1f frames/s\n", o.input.string().c_str(), frames,
