@@ -103,6 +103,8 @@ else()
 endif()
 # The other M and every fusion rule: a second translation unit, compiled in parallel.
 target_sources(test_backends PRIVATE test_backends_matrix.cpp)
+# 10^5 frames on 8x8 pixels: the model's invariants after every frame.
+rgbdgmm_add_test(long_run test_long_run.cpp)
 # The lane count never changes a byte: the scalar backend's digest of every
 # cross-check run, built one lane wide, 8 lanes wide at the x86-64 baseline
 # (SSE2, so each lane vector spans two registers), and with this build's own
