@@ -39,6 +39,7 @@ using bench::Warmup;
 using bench::Colour;
 using bench::Depth;
 using bench::Fused;
+using bench::FusedChroma;
 
 template <class P, class Seg>
 void apply(Seg& seg, int i)

@@ -1,13 +1,14 @@
 // fusion_study: F1 per built-in scene and modality for each fusion policy.
 //
 //   fusion_study [--width 320] [--height 240] [--frames N] [--scenes a,b,...]
-//                [--seeds N [--categories a,b,...] [--per-seed]] [--per-frame]
+//                [--seeds N [--first-seed K] [--categories a,b,...] [--per-seed]]
+//                [--per-frame]
 //                [--depth-tb X] [--depth-var-init X] [--depth-var-min X]
 //                [--depth-var-max X] [--depth-noise X]
 //
 // Without --seeds it runs the built-in presets; with --seeds N, the
 // randomised family (synth/family.hpp) instead: every category from seeds
-// 1..N, reported per category as the mean and the worst case over seeds,
+// K..K+N-1 (K = 1 unless given), reported per category as the mean and the worst case over seeds,
 // with each rule's gap to the better modality (F1 - max(RGB, D));
 // --per-seed also lists every seed's F1 on stderr.
 // Each scene is rendered with depth registered to the colour camera and run
@@ -55,6 +56,7 @@ struct Options {
     bool per_frame = false;
     std::vector<std::string> scenes = rgbdgmm::synth::preset_names();
     int seeds = 0;  // > 0: the randomised family
+    int first_seed = 1;
     bool per_seed = false;
     std::vector<std::string> categories = rgbdgmm::synth::family_categories();
     rgbdgmm::Params params;
@@ -86,6 +88,7 @@ Options parse(int argc, char** argv)
         else if (a == "--per-frame") o.per_frame = true;
         else if (a == "--seeds") o.seeds = std::stoi(value());
         else if (a == "--per-seed") o.per_seed = true;
+        else if (a == "--first-seed") o.first_seed = std::stoi(value());
         else if (a == "--categories") o.categories = split(value());
         else if (a == "--depth-tb") o.params.depth.varThreshold = std::stod(value());
         else if (a == "--depth-var-init") o.params.depth.varInit = std::stod(value());
@@ -217,7 +220,7 @@ int run_family(const Options& o, std::chrono::steady_clock::time_point start)
     std::vector<Category> cats;
     for (const std::string& c : o.categories) {
         Category cat{c, {}};
-        for (int seed = 1; seed <= o.seeds; ++seed) {
+        for (int seed = o.first_seed; seed < o.first_seed + o.seeds; ++seed) {
             try {
                 const auto s = static_cast<std::uint64_t>(seed);
                 cat.f1.push_back(scores(run_scene(c, rgbdgmm::synth::make_family_scene(c, s), s, o)));
@@ -235,7 +238,8 @@ int run_family(const Options& o, std::chrono::steady_clock::time_point start)
         cats.push_back(std::move(cat));
     }
     char counted[160];
-    std::snprintf(counted, sizeof counted, "randomised family, seeds 1-%d per category; mean / worst seed", o.seeds);
+    std::snprintf(counted, sizeof counted, "randomised family, seeds %d-%d per category; mean / worst seed",
+                  o.first_seed, o.first_seed + o.seeds - 1);
     print_header(o, counted);
     std::printf("| category |");
     for (const char* c : columns) std::printf(" %s |", c);
