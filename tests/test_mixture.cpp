@@ -18,6 +18,7 @@ struct Pixel {
     int M, C;
     std::vector<float> weight, variance, mean;
     rgbdgmm_u8 modes = 0;
+    float chroma = 0.0f, hue = 0.0f;  ///< the last update's colour evidence
     Pixel(int m, int c) : M(m), C(c), weight(m), variance(m), mean(m * c) {}
     void set(int mode, float w, float var, std::vector<float> mu)
     {
@@ -48,6 +49,8 @@ struct Pixel {
         mean = s.mean;
         modes = s.modes_used[0];
         *margin = rgbdgmm::scalar::lane(b.margin, 0);
+        chroma = rgbdgmm::scalar::lane(b.chroma, 0);
+        hue = rgbdgmm::scalar::lane(b.hue, 0);
         return rgbdgmm::scalar::lane(b.label, 0);
     }
 };
@@ -314,4 +317,54 @@ TEST_CASE("rounding helper rounds half to even and clamps")
     CHECK(rgbdgmm_round_clamp(254.6f, 0, 255) == 255);
     CHECK(rgbdgmm_round_clamp(1000.0f, 0, 255) == 255);
     CHECK(rgbdgmm_round_clamp(0.0f / 1.0f, 0, 255) == 0);
+}
+
+TEST_CASE("colour evidence: a change of brightness has no chroma, a change of hue has")
+{
+    // One grey background mode, var 10; classify only (rate 0).
+    const rgbdgmm_mixture_params p = colour_params(0.0);
+    Pixel px(5, 3);
+    px.modes = 1;
+    px.set(0, 1.0f, 10.0f, {100.0f, 100.0f, 100.0f});
+    float margin = 0.0f;
+    // Half as bright: far from the background (D^2 = 7500, margin 7500 / 160),
+    // yet exactly the background's colour scaled by a = 0.5 (MOG2's shadow test agrees).
+    CHECK(px.update({50.0f, 50.0f, 50.0f}, p, &margin) == p.shadow_value);
+    CHECK(margin == 7500.0f / 160.0f);
+    CHECK(px.chroma == 0.0f);
+    CHECK(px.hue == 0.0f);
+    // (100, 100, 130): a = 33000 / 30000 = 1.1, CD = (-10, -10, 20), CD^2 = 600:
+    // chroma 600 / 160 = 3.75, hue 600 / (1.1^2 * 30000) = tan^2 of the angle.
+    px.update({100.0f, 100.0f, 130.0f}, p, &margin);
+    CHECK(margin == 900.0f / 160.0f);
+    CHECK(px.chroma == doctest::Approx(3.75).epsilon(1e-4));
+    CHECK(px.hue == doctest::Approx(600.0 / (1.21 * 30000.0)).epsilon(1e-4));
+    // The chroma is part of the margin: |x - mu|^2 = CD^2 + (1 - a)^2 mu.mu.
+    CHECK(px.chroma <= margin);
+    // The nearest background mode is the one measured: a red second mode.
+    px.set(0, 0.6f, 10.0f, {100.0f, 100.0f, 100.0f});
+    px.set(1, 0.4f, 10.0f, {0.0f, 0.0f, 200.0f});
+    px.modes = 2;
+    px.update({0.0f, 0.0f, 100.0f}, p, &margin);
+    CHECK(margin == 10000.0f / 160.0f);  // (0,0,100) is nearer the red mode than the grey one
+    CHECK(px.chroma == 0.0f);             // and is that red at half brightness
+    // No background mode yet: nothing is known.
+    Pixel empty(5, 3);
+    empty.update({10.0f, 20.0f, 30.0f}, p, &margin);
+    CHECK(empty.chroma == RGBDGMM_FLT_MAX);
+    CHECK(empty.hue == RGBDGMM_FLT_MAX);
+    // A black background: a = 0, so every colour is all chroma and the hue unknown.
+    Pixel black(5, 3);
+    black.modes = 1;
+    black.set(0, 1.0f, 10.0f, {0.0f, 0.0f, 0.0f});
+    black.update({3.0f, 4.0f, 0.0f}, p, &margin);
+    CHECK(black.chroma == 25.0f / 160.0f);
+    CHECK(black.hue == RGBDGMM_FLT_MAX);
+    // Depth (one channel) has no colour evidence.
+    Pixel depth(5, 1);
+    depth.modes = 1;
+    depth.set(0, 1.0f, 100.0f, {2000.0f});
+    depth.update({2010.0f}, rgbdgmm::derive(rgbdgmm::depth_defaults(), 0.0, 1), &margin);
+    CHECK(depth.chroma == RGBDGMM_FLT_MAX);
+    CHECK(depth.hue == RGBDGMM_FLT_MAX);
 }
