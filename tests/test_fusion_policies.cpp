@@ -123,7 +123,7 @@ TEST_CASE("ChromaFusion: depth vetoes only what a change of light explains")
     CHECK(fuse_once<R>(tinted(no_reading(0, 2.0f), 50.0f, 1.0f, 0.0f)) == 0);
     // Without a reading a change of colour counts even when the margin is small.
     CHECK(fuse_once<R>(tinted(no_reading(1, 1.0f), 1.0f, 0.0f, 0.0f)) == 1);
-    // While the frame is being relit (share above 154/1024) only a hue turn
+    // While the frame is being relit (share above 102/1024) only a hue turn
     // of tan^2 >= 32/1024 counts, in the noise band and without a reading too.
     const float relit = 0.2f;
     const float hue_min = 32.0f / 1024.0f;
@@ -136,8 +136,8 @@ TEST_CASE("ChromaFusion: depth vetoes only what a change of light explains")
     CHECK(fuse_once<R>(tinted(no_reading(1, 100.0f), 0.0f, 0.0f, relit)) == 0);
     CHECK(fuse_once<R>(tinted(no_reading(1, 100.0f), 2.0f, 0.1f, relit)) == 1);
     // The share must exceed the limit: at it, the frame counts as still.
-    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.1f), 3.0f, 0.0f, 154.0f / 1024.0f)) == 1);
-    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.1f), 3.0f, 0.0f, std::nextafter(154.0f / 1024.0f, 1.0f))) == 0);
+    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.1f), 3.0f, 0.0f, 102.0f / 1024.0f)) == 1);
+    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.1f), 3.0f, 0.0f, std::nextafter(102.0f / 1024.0f, 1.0f))) == 0);
     // A clear depth foreground wins however relit the frame.
     CHECK(fuse_once<R>(tinted(seen(0, 0.0f, 1.0f), 0.0f, 0.0f, 1.0f)) == 1);
     // Before colour has a background mode nothing is known (FLT_MAX): its claim counts.
@@ -152,7 +152,7 @@ TEST_CASE("ChromaFusion: depth vetoes only what a change of light explains")
     const std::string src = R::opencl_source();
     CHECK(src.find("RGBDGMM_INLINE int rgbdgmm_fuse_chroma(") != std::string::npos);
     CHECK(src.find("(16.0f / 16.0f), (8.0f / 16.0f), (64.0f / 16.0f), (8.0f / 16.0f), (32.0f / 1024.0f), "
-                   "(154.0f / 1024.0f))") != std::string::npos);
+                   "(102.0f / 1024.0f))") != std::string::npos);
     CHECK(std::string(R::name) == "chroma");
 }
 

@@ -132,9 +132,9 @@ struct ChromaRule {
 
 /// Depth as MarginFusion reads it; against a depth background colour counts
 /// where its chroma is at least half its threshold distance, and while more
-/// than 15 % of the frame is being relit, only where its hue turns by about
+/// than 10 % of the frame is being relit, only where its hue turns by about
 /// 10 degrees or more (tan^2 >= 32/1024).
-struct ChromaFusion : ChromaRule<16, 8, 64, 8, 32, 154> {
+struct ChromaFusion : ChromaRule<16, 8, 64, 8, 32, 102> {
     static constexpr const char* name = "chroma";
 };
 

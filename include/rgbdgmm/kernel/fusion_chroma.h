@@ -13,19 +13,22 @@
  *                and colour_chroma >= chroma_min   (beyond the noise)
  *                and, while the frame is being relit, colour_hue >= hue_min
  *
- *   no depth reading                -> colour with margin >= colour_alone,
- *                                      or a hue change
- *   depth margin >= depth_foreground -> foreground (colour camouflage)
- *   depth margin >= depth_veto       -> colour decides (too close to say)
- *   otherwise                        -> a hue change (a light switch,
- *                                      a cast shadow: background)
+ *   a reading with depth margin
+ *     >= depth_foreground            -> foreground (colour camouflage)
+ *   the frame is being relit         -> a hue change, whatever else depth says
+ *   depth margin <  depth_veto       -> a hue change (a light switch, a cast
+ *                                       shadow: background)
+ *   no depth reading                 -> colour with margin >= colour_alone,
+ *                                       or a hue change
+ *   otherwise                        -> colour decides (too close to say)
  *
  * "Being relit" is the frame context (fusion.h): colour claims more than
  * relight_share of the depth readings while depth sees them unmoved. A light
  * going off tints what it leaves lit (the lamp's warm light, the ambient's
  * blue), so each pixel's colour turns by a few degrees; then only a larger
- * turn (hue_min, a squared tangent) counts as an object. Outside such frames
- * any significant chroma counts, so faint colours on a wall still show.
+ * turn (hue_min, a squared tangent) counts as an object, and colour alone
+ * no longer decides where depth is unsure or has no reading. Outside such
+ * frames any significant chroma counts, so faint colours on a wall show.
  *
  * The rule keeps no memory: it stores its output and a zero counter. Its
  * definition is written once inside RGBDGMM_FUSION_CHROMA_TEXT, like
