@@ -21,6 +21,16 @@ namespace xcheck {
 
 using namespace rgbdgmm;
 
+/// .ci/sanitize builds the tests with RGBDGMM_TEST_SANITIZE: the
+/// cross-checks then instantiate one M of the main matrix instead of two and
+/// M = 1 and 8 of the others, and run fewer full-size frames, so a sanitized
+/// build and run fit in CI.
+#ifdef RGBDGMM_TEST_SANITIZE
+constexpr bool sanitizing = true;
+#else
+constexpr bool sanitizing = false;
+#endif
+
 /// A deterministic scene: a textured static background at 2-3 m, a box
 /// walking and bouncing across it at 1.2 m, Gaussian-ish sensor noise on
 /// colour and depth, global illumination steps, and depth holes (random

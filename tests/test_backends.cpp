@@ -28,14 +28,15 @@ TEST_CASE_TEMPLATE_DEFINE("every frame of a moving-object scene equals the scala
             runs += cross_check_scene<Case, P>(s[0], s[1], 300);
         };
         for_each_layout<3>(one);
-        for_each_layout<5>(one);
+        if constexpr (!sanitizing) for_each_layout<5>(one);
     }
-    CHECK(runs == 3 * 14);
+    CHECK(runs == 3 * (sanitizing ? 7 : 14));
     // Full-size frames: two combinations between them covering both M, both
     // depth layouts, fused and augmented.
-    CHECK(cross_check_scene<Case, Policy<Mixtures<5>, ColourBgr8, Depth16>>(640, 480, Case::large_frames));
-    CHECK(cross_check_scene<Case, Policy<Mixtures<3>, AugmentedBgrd, DepthMetres32>>(641, 479, Case::large_frames / 2));
-    CHECK(cross_check_scene<Case, Policy<Mixtures<3>, ColourBgr8, DepthMetres32>>(641, 479, Case::large_frames / 2));
+    const int large = sanitizing ? 4 : Case::large_frames;
+    CHECK(cross_check_scene<Case, Policy<Mixtures<5>, ColourBgr8, Depth16>>(640, 480, large));
+    CHECK(cross_check_scene<Case, Policy<Mixtures<3>, AugmentedBgrd, DepthMetres32>>(641, 479, large / 2));
+    CHECK(cross_check_scene<Case, Policy<Mixtures<3>, ColourBgr8, DepthMetres32>>(641, 479, large / 2));
     MESSAGE(Case::name() << ": scene cross-check " << seconds_since(t0) << " s");
 }
 
@@ -48,9 +49,9 @@ TEST_CASE_TEMPLATE_DEFINE("adversarial models and constants give the scalar back
             runs += adversarial_run<Case, P>(s.first, s.second);
         };
         for_each_layout<3>(one);
-        for_each_layout<5>(one);
+        if constexpr (!sanitizing) for_each_layout<5>(one);
     }
-    CHECK(runs == 2 * 14);
+    CHECK(runs == 2 * (sanitizing ? 7 : 14));
 }
 
 TEST_CASE_TEMPLATE_DEFINE("fused multiply-add canary: margins carry the unfused bits", Case, canary_id)

@@ -25,15 +25,19 @@ namespace {
 template <class F>
 void for_each_other_mode(F&& f)
 {
-    for_each_type<Policy<Mixtures<1>, NoColour, Depth16>, Policy<Mixtures<1>, ColourBgr8, Depth16>,
-                  Policy<Mixtures<1>, AugmentedBgrd, DepthMetres32>, Policy<Mixtures<2>, ColourBgr8, NoDepth>,
-                  Policy<Mixtures<2>, ColourBgr8, DepthMetres32>, Policy<Mixtures<4>, NoColour, DepthMetres32>,
-                  Policy<Mixtures<4>, AugmentedBgrd, Depth16>, Policy<Mixtures<6>, ColourBgr8, Depth16>,
-                  Policy<Mixtures<6>, AugmentedBgrd, DepthMetres32>, Policy<Mixtures<7>, ColourBgr8, NoDepth>,
-                  Policy<Mixtures<7>, NoColour, Depth16>, Policy<Mixtures<8>, AugmentedBgrd, Depth16>,
-                  Policy<Mixtures<8>, ColourBgr8, DepthMetres32>, Policy<Mixtures<8>, NoColour, DepthMetres32>>(f);
+    if constexpr (sanitizing)
+        for_each_type<Policy<Mixtures<1>, NoColour, Depth16>, Policy<Mixtures<1>, ColourBgr8, Depth16>,
+                      Policy<Mixtures<8>, AugmentedBgrd, Depth16>>(f);
+    else
+        for_each_type<Policy<Mixtures<1>, NoColour, Depth16>, Policy<Mixtures<1>, ColourBgr8, Depth16>,
+                      Policy<Mixtures<1>, AugmentedBgrd, DepthMetres32>, Policy<Mixtures<2>, ColourBgr8, NoDepth>,
+                      Policy<Mixtures<2>, ColourBgr8, DepthMetres32>, Policy<Mixtures<4>, NoColour, DepthMetres32>,
+                      Policy<Mixtures<4>, AugmentedBgrd, Depth16>, Policy<Mixtures<6>, ColourBgr8, Depth16>,
+                      Policy<Mixtures<6>, AugmentedBgrd, DepthMetres32>, Policy<Mixtures<7>, ColourBgr8, NoDepth>,
+                      Policy<Mixtures<7>, NoColour, Depth16>, Policy<Mixtures<8>, AugmentedBgrd, Depth16>,
+                      Policy<Mixtures<8>, ColourBgr8, DepthMetres32>, Policy<Mixtures<8>, NoColour, DepthMetres32>>(f);
 }
-constexpr int other_mode_policies = 14;
+constexpr int other_mode_policies = sanitizing ? 3 : 14;
 
 /// The policies a rule is checked in: both depth layouts that fuse, at two M.
 template <class Rule>
@@ -73,12 +77,12 @@ TEST_CASE_TEMPLATE_DEFINE("every fusion rule: every frame and adversarial model 
         using Rule = typename decltype(tag)::type;
         for (const auto& s : scene_sizes) {
             runs += cross_check_scene<Case, RuleWithDepth16<Rule>>(s[0], s[1], 300);
-            runs += cross_check_scene<Case, RuleWithDepth32<Rule>>(s[0], s[1], 300);
+            if constexpr (!sanitizing) runs += cross_check_scene<Case, RuleWithDepth32<Rule>>(s[0], s[1], 300);
         }
         runs += adversarial_run<Case, RuleWithDepth16<Rule>>(37, 5);
-        runs += adversarial_run<Case, RuleWithDepth32<Rule>>(37, 5);
+        if constexpr (!sanitizing) runs += adversarial_run<Case, RuleWithDepth32<Rule>>(37, 5);
     });
-    CHECK(runs == AllFusionRules::count * 8);
+    CHECK(runs == AllFusionRules::count * (sanitizing ? 4 : 8));
     MESSAGE(Case::name() << ": fusion rules " << seconds_since(t0) << " s");
 }
 

@@ -18,7 +18,9 @@ using namespace xcheck;
 
 namespace {
 
-constexpr int W = 8, H = 8, Frames = 100000;
+// Sanitized (cross_check.hpp), a fifth of the frames: still every episode of
+// the stress sequence.
+constexpr int W = 8, H = 8, Frames = sanitizing ? 20000 : 100000;
 using P = Policy<Mixtures<3>, ColourBgr8, DepthMetres32>;
 
 /// Inputs meant to reach the model's corners over a long run: lighting

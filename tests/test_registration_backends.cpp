@@ -189,7 +189,7 @@ TEST_CASE("registration, every fusion rule: every backend equals the scalar refe
 TEST_CASE("registration, Kinect v1 default 640x480: every backend equals the scalar reference")
 {
     const auto t0 = std::chrono::steady_clock::now();
-    both_orders_both_fills<Fused16>(kinect_v1_calibration(), 60, "kinect");
+    both_orders_both_fills<Fused16>(kinect_v1_calibration(), sanitizing ? 4 : 60, "kinect");
     MESSAGE("Kinect v1: " << seconds_since(t0) << " s");
 }
 
