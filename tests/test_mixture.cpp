@@ -357,9 +357,13 @@ TEST_CASE("colour evidence: a change of brightness has no chroma, a change of hu
     Pixel black(5, 3);
     black.modes = 1;
     black.set(0, 1.0f, 10.0f, {0.0f, 0.0f, 0.0f});
-    black.update({3.0f, 4.0f, 0.0f}, p, &margin);
-    CHECK(black.chroma == 25.0f / 160.0f);
+    black.update({30.0f, 40.0f, 0.0f}, p, &margin);
+    CHECK(black.chroma == 2500.0f / 160.0f);
     CHECK(black.hue == RGBDGMM_FLT_MAX);
+    // A background pixel claims nothing: its evidence is 0.
+    CHECK(black.update({1.0f, 2.0f, 0.0f}, p, &margin) == RGBDGMM_LABEL_BACKGROUND);
+    CHECK(black.chroma == 0.0f);
+    CHECK(black.hue == 0.0f);
     // Depth (one channel) has no colour evidence.
     Pixel depth(5, 1);
     depth.modes = 1;

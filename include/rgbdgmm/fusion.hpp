@@ -65,6 +65,7 @@ struct MarginRule {
     static constexpr float depth_veto = static_cast<float>(DepthVeto16) / 16.0f;
     static constexpr float colour_alone = static_cast<float>(ColourAlone16) / 16.0f;
     static constexpr int counter_limit = 0;  // no memory: the counter stays 0
+    static constexpr bool uses_frame_context = false;
 
     static int fuse(const rgbdgmm_fusion_input* in, rgbdgmm_fusion_state* state)
     {
@@ -114,6 +115,7 @@ struct ChromaRule {
     static constexpr float hue_min = static_cast<float>(HueMin1024) / 1024.0f;
     static constexpr float relight_share = static_cast<float>(RelightShare1024) / 1024.0f;
     static constexpr int counter_limit = 0;  // no memory: the counter stays 0
+    static constexpr bool uses_frame_context = true;
 
     static int fuse(const rgbdgmm_fusion_input* in, rgbdgmm_fusion_state* state)
     {

@@ -14,7 +14,9 @@
 // written in the kernel dialect (kernel/compat.h) and a static `name`; see
 // kernel/fusion.h for what it is given. A rule may declare `static constexpr
 // int counter_limit`: its counter stays in [-limit, limit], which a loaded
-// state must respect (fusion_counter_limit below; 127 when absent).
+// state must respect (fusion_counter_limit below; 127 when absent), and
+// `static constexpr bool uses_frame_context = false` when it never reads the
+// frame context (colour_only_share), which spares the backends a counting pass.
 //
 // The OpenCL backend compiles a rule from source, so a rule used there also
 // has `static std::string opencl_source()`: kernel-dialect text, compiled
@@ -80,6 +82,7 @@ struct Hysteresis {
     static_assert(K >= 1 && K <= 127, "rgbdgmm::Hysteresis<K>: K must be between 1 and 127 (the counter is 8-bit)");
     static constexpr int length = K;
     static constexpr int counter_limit = K;
+    static constexpr bool uses_frame_context = false;
     static constexpr const char* name = "list1";
     static int fuse(const rgbdgmm_fusion_input* in, rgbdgmm_fusion_state* state)
     {
@@ -98,6 +101,16 @@ struct fusion_counter_limit : std::integral_constant<int, 127> {};
 template <class Rule>
 struct fusion_counter_limit<Rule, std::void_t<decltype(Rule::counter_limit)>>
     : std::integral_constant<int, Rule::counter_limit> {};
+
+/// Whether a rule reads the frame context (rgbdgmm_fusion_input's
+/// colour_only_share): its `uses_frame_context`, or true for a rule that
+/// does not say. Backends count the frame only for rules that read it; the
+/// others see a share of 0.
+template <class Rule, class = void>
+struct fusion_uses_frame_context : std::true_type {};
+template <class Rule>
+struct fusion_uses_frame_context<Rule, std::void_t<decltype(Rule::uses_frame_context)>>
+    : std::bool_constant<Rule::uses_frame_context> {};
 
 namespace detail {
 template <class T>
@@ -152,6 +165,8 @@ struct Policy {
     static constexpr bool depth_mixture = has_depth && !augmented;
     /// Both mixtures exist, so their masks are fused.
     static constexpr bool fuses = has_colour && depth_mixture;
+    /// Fusion reads the frame context, so backends count it first.
+    static constexpr bool counts_frame = fuses && fusion_uses_frame_context<FusionT>::value;
     static constexpr int colour_channels = augmented ? 4 : (has_colour ? 3 : 0);
 };
 

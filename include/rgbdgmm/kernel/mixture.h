@@ -12,9 +12,9 @@
  *     modes, i.e. how far, in units of the background threshold, the pixel
  *     lies from its background (< 1 usually means background; RGBDGMM_FLT_MAX
  *     when the mixture has no background mode yet);
- *   - for colour, the nearest background mode's chroma and hue evidence
- *     (rgbdgmm_colour_evidence): what of the difference no change of
- *     illumination explains.
+ *   - for colour, where it is not background, the nearest background mode's
+ *     chroma and hue evidence (rgbdgmm_colour_evidence): what of the
+ *     difference no change of illumination explains (0 where background).
  *
  * Per mode, in order of decreasing weight:
  *   w <- (1 - alpha) w - alpha cT
@@ -126,36 +126,39 @@ RGBDGMM_INLINE RGBDGMM_HOT rgbdgmm_vi rgbdgmm_is_shadow(const rgbdgmm_vf* x, int
 }
 
 /* Colour evidence against the nearest background mode (mean mu, threshold
- * tb = Tb var), from x.mu and mu.mu: x splits into a * mu (a = x.mu / mu.mu,
- * the brightness ratio) and the chromatic distortion CD = x - a mu, so that
+ * tb = Tb var): x splits into a * mu (a = x.mu / mu.mu, the brightness
+ * ratio) and the chromatic distortion CD = x - a mu, so that
  * |x - mu|^2 = CD^2 + (1 - a)^2 mu.mu. A change of illumination scales the
  * background's colour and leaves CD small; an object of another colour does
- * not. Sets *chroma = CD^2 / tb (the margin's share that no change of
- * brightness explains, in the margin's units) and *hue = CD^2 / (a mu)^2,
- * the squared tangent of the angle between x and mu (free of scale). With
- * fewer than 3 channels, or no background mode, chroma = hue = FLT_MAX
- * (nothing is known); with a black background (mu.mu = 0) a = 0. */
-RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_colour_evidence(const rgbdgmm_vf* x, int channels, rgbdgmm_vf dot_xm,
-                                                        rgbdgmm_vf norm_m, rgbdgmm_vf tb, rgbdgmm_vf* chroma,
+ * not. Sets, in the lanes of `wanted`, *chroma = CD^2 / tb (the margin's
+ * share that no change of brightness explains, in the margin's units) and
+ * *hue = CD^2 / (a mu)^2, the squared tangent of the angle between x and mu
+ * (free of scale); FLT_MAX where there is no background mode (nothing is
+ * known) and, for hue, where a mu is black. Other lanes get 0. */
+RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_colour_evidence(const rgbdgmm_vf* x, const rgbdgmm_vf* mu, int channels,
+                                                        rgbdgmm_vf tb, rgbdgmm_vi wanted, rgbdgmm_vf* chroma,
                                                         rgbdgmm_vf* hue)
 {
+    const rgbdgmm_vf zero = rgbdgmm_splatf(0.0f);
+    const rgbdgmm_vf one = rgbdgmm_splatf(1.0f);
     const rgbdgmm_vf none = rgbdgmm_splatf(RGBDGMM_FLT_MAX);
-    if (channels < 3) {
-        *chroma = none;
-        *hue = none;
-        return;
+    rgbdgmm_vf xm = zero;
+    rgbdgmm_vf mm = zero;
+    rgbdgmm_vf x2 = zero;
+    for (int c = 0; c < channels; ++c) {
+        xm += x[c] * mu[c];
+        mm += mu[c] * mu[c];
+        x2 += x[c] * x[c];
     }
     const rgbdgmm_vi known = tb > 0.0f;
-    const rgbdgmm_vi lit = norm_m > 0.0f;
-    const rgbdgmm_vf a = lit ? dot_xm / (lit ? norm_m : rgbdgmm_splatf(1.0f)) : rgbdgmm_splatf(0.0f);
-    rgbdgmm_vf x2 = rgbdgmm_splatf(0.0f);
-    for (int c = 0; c < channels; ++c) x2 += x[c] * x[c];
+    const rgbdgmm_vi lit = mm > 0.0f;
+    const rgbdgmm_vf a = lit ? xm / (lit ? mm : one) : zero;
     /* |x|^2 - a x.mu, clamped: rounding may take it a hair below zero */
-    const rgbdgmm_vf cd2 = rgbdgmm_vmaxf(x2 - a * dot_xm, rgbdgmm_splatf(0.0f));
-    const rgbdgmm_vf scaled = a * a * norm_m;
-    *chroma = known ? cd2 / (known ? tb : rgbdgmm_splatf(1.0f)) : none;
+    const rgbdgmm_vf cd2 = rgbdgmm_vmaxf(x2 - a * xm, zero);
+    const rgbdgmm_vf scaled = a * a * mm;
     const rgbdgmm_vi hue_known = known & (scaled > 0.0f);
-    *hue = hue_known ? cd2 / (hue_known ? scaled : rgbdgmm_splatf(1.0f)) : none;
+    *chroma = wanted ? (known ? cd2 / (known ? tb : one) : none) : zero;
+    *hue = wanted ? (hue_known ? cd2 / (hue_known ? scaled : one) : none) : zero;
 }
 
 /* Update RGBDGMM_LANES neighbouring pixels, first .. first + RGBDGMM_LANES - 1,
@@ -209,9 +212,9 @@ RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_mixture_update(RGBDGMM_GLOBAL float* wei
     rgbdgmm_vf key = rgbdgmm_splatf(0.0f);       /* the fitted mode's weight, before pruning */
     rgbdgmm_vf total = rgbdgmm_splatf(0.0f);
     rgbdgmm_vf nearest = rgbdgmm_splatf(RGBDGMM_FLT_MAX);
-    /* x.mu, mu.mu and Tb var of the nearest background mode (colour only) */
-    rgbdgmm_vf near_dot = zero_f;
-    rgbdgmm_vf near_norm = zero_f;
+    /* the nearest background mode's mean and Tb var (colour evidence) */
+    rgbdgmm_vf near_mu[RGBDGMM_MAX_CHANNELS];
+    for (int c = 0; c < RGBDGMM_MAX_CHANNELS; ++c) near_mu[c] = zero_f;
     rgbdgmm_vf near_tb = zero_f;
     int loaded = 0; /* slots 0 .. loaded-1 hold their variances and means */
     int aged = 0;   /* slots 0 .. aged-1 hold their new weights */
@@ -242,14 +245,7 @@ RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_mixture_update(RGBDGMM_GLOBAL float* wei
             const rgbdgmm_vi nearer = in_background & (distance < nearest);
             nearest = nearer ? distance : nearest;
             if (channels >= 3) {
-                rgbdgmm_vf xm = zero_f;
-                rgbdgmm_vf mm = zero_f;
-                for (int c = 0; c < channels; ++c) {
-                    xm += x[c] * mu[m * channels + c];
-                    mm += mu[m * channels + c] * mu[m * channels + c];
-                }
-                near_dot = nearer ? xm : near_dot;
-                near_norm = nearer ? mm : near_norm;
+                for (int c = 0; c < channels; ++c) near_mu[c] = nearer ? mu[m * channels + c] : near_mu[c];
                 near_tb = nearer ? tb : near_tb;
             }
             const rgbdgmm_vi fits = searching & (dist2 < p.var_threshold_gen * v);
@@ -334,7 +330,16 @@ RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_mixture_update(RGBDGMM_GLOBAL float* wei
         *label = shadow ? rgbdgmm_splati(p.shadow_value) : *label;
     }
     *margin = nearest;
-    rgbdgmm_colour_evidence(x, channels, near_dot, near_norm, near_tb, chroma, hue);
+    /* Only a foreground (or shadow) claim has a use for the evidence. */
+    *chroma = zero_f;
+    *hue = zero_f;
+    const rgbdgmm_vi claims = update & (background == 0);
+    if (channels < 3) {
+        *chroma = rgbdgmm_splatf(RGBDGMM_FLT_MAX);
+        *hue = *chroma;
+    } else if (rgbdgmm_any(claims)) {
+        rgbdgmm_colour_evidence(x, near_mu, channels, near_tb, claims, chroma, hue);
+    }
 
     if (p.alpha > 0.0f) {
         for (int m = 0; m < max_modes; ++m) {

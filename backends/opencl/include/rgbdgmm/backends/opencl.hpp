@@ -711,13 +711,15 @@ struct OpenCLBackend {
                 opencl::check(clEnqueueFillBuffer(compute_.get(), fusion_counts_.get(), &zero, sizeof zero, 0,
                                                   2 * sizeof zero, 0, nullptr, nullptr),
                               "clEnqueueFillBuffer(fusion counts)");
-                cl_kernel c = count_kernel_.get();
-                set_arg(c, 0, s.colour_mask.device.get());
-                set_arg(c, 1, depth_margin);
-                set_arg(c, 2, fusion_counts_.get());
-                set_arg(c, 3, plane);
-                set_arg(c, 4, cl_int(count_global_));
-                enqueue_kernel(c, count_global_, "fusion_count", s.ev_compute);
+                if constexpr (P::counts_frame) {  // otherwise the rule sees a share of 0
+                    cl_kernel c = count_kernel_.get();
+                    set_arg(c, 0, s.colour_mask.device.get());
+                    set_arg(c, 1, depth_margin);
+                    set_arg(c, 2, fusion_counts_.get());
+                    set_arg(c, 3, plane);
+                    set_arg(c, 4, cl_int(count_global_));
+                    enqueue_kernel(c, count_global_, "fusion_count", s.ev_compute);
+                }
                 cl_kernel k = registered ? fuse_registered_kernel_.get() : fuse_kernel_.get();
                 set_arg(k, 0, s.colour_mask.device.get());
                 set_arg(k, 1, s.colour_margin.device.get());

@@ -52,6 +52,14 @@ void set_lane(V& v, int l, T value)
     }
 }
 
+/// The first n lanes of a float lane vector into to[0 .. n-1] (a lane
+/// vector's lanes lie in memory in order).
+inline void store_lanes(const rgbdgmm_vf& v, int n, float* to)
+{
+    static_assert(sizeof(rgbdgmm_vf) == RGBDGMM_LANES * sizeof(float), "rgbdgmm: a lane vector holds its lanes only");
+    std::memcpy(to, &v, static_cast<std::size_t>(n) * sizeof(float));
+}
+
 /// RGBDGMM_LANES neighbouring pixels of a row as the mixture update takes
 /// them: observations and the lanes that learn, in; labels, margins and
 /// colour evidence, out.
@@ -135,12 +143,10 @@ void colour_rows(State& s, const FrameInputs& in, const FrameParams& fp, Result&
             }
             const int first = y * width + x0;
             update_lanes<P::modes, P::colour_channels>(m, first, n, fp.colour, b);
-            for (int l = 0; l < n; ++l) {
-                out.colour_mask.data[first + l] = static_cast<std::uint8_t>(lane(b.label, l));
-                out.colour_margin.data[first + l] = lane(b.margin, l);
-                out.colour_chroma.data[first + l] = lane(b.chroma, l);
-                out.colour_hue.data[first + l] = lane(b.hue, l);
-            }
+            for (int l = 0; l < n; ++l) out.colour_mask.data[first + l] = static_cast<std::uint8_t>(lane(b.label, l));
+            store_lanes(b.margin, n, out.colour_margin.data.data() + first);
+            store_lanes(b.chroma, n, out.colour_chroma.data.data() + first);
+            store_lanes(b.hue, n, out.colour_hue.data.data() + first);
         });
     }
 }
@@ -269,11 +275,12 @@ void mixture_rows(State& s, const FrameInputs& in, const FrameParams& fp, Result
     if constexpr (P::depth_mixture) depth_rows<P>(s, in, fp, out, y0, y1);
 }
 
-/// The frame's share for fusion, 0 when nothing is fused.
+/// The frame's share for fusion; 0 when nothing is fused or the rule does
+/// not read it.
 template <class P>
 float frame_share(const Result& out, int height)
 {
-    if constexpr (P::fuses) return fusion_counts(out, 0, height).share();
+    if constexpr (P::counts_frame) return fusion_counts(out, 0, height).share();
     (void)out;
     (void)height;
     return 0.0f;

@@ -246,7 +246,7 @@ struct ThreadedBackend {
         void fuse(const FrameInputs& in, Result& out)
         {
             float share = 0.0f;
-            if constexpr (P::fuses) {
+            if constexpr (P::counts_frame) {
                 const int bands = band_count(height_);
                 std::vector<scalar::FusionCounts> counts(static_cast<std::size_t>(bands));
                 pool_.run(bands, [&](int b) {
