@@ -1,7 +1,8 @@
 // The fusion policies of rgbdgmm/fusion.hpp: each rule's decisions on
 // hand-made inputs, the per-pixel state they leave, their OpenCL source text,
 // equality across the CPU backends, and an accuracy check on two short
-// built-in scenes: the best rule must beat List 1 on both camouflage presets.
+// built-in scenes: margin must beat List 1 on both camouflage presets, and
+// chroma keep the boards that depth cannot resolve.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -284,5 +285,37 @@ TEST_CASE("MarginFusion beats List 1 on the camouflage scenes")
         // Fusion must not lose to either modality alone here.
         CHECK(margin_f1 >= e_colour.summary().f1);
         CHECK(margin_f1 >= e_depth.summary().f1);
+    }
+}
+
+TEST_CASE("ChromaFusion keeps what depth cannot resolve, where margin vetoes it")
+{
+    // True depth camouflage, alone and under a light switch: a board one
+    // sigma_z in front of the wall (the headline case).
+    using ChromaPolicy = rgbdgmm::Policy<rgbdgmm::Mixtures<5>, rgbdgmm::ColourBgr8, rgbdgmm::Depth16, rgbdgmm::ChromaFusion>;
+    for (const std::string preset : {"wall_panel", "panel_light_switch"}) {
+        CAPTURE(preset);
+        const rgbdgmm::synth::Scene scene = short_scene(preset, 130);
+        const int w = scene.width(), h = scene.height();
+        rgbdgmm::Segmenter<ChromaPolicy, rgbdgmm::ScalarBackend> chroma(w, h);
+        rgbdgmm::Segmenter<MarginPolicy, rgbdgmm::ScalarBackend> margin(w, h);
+        rgbdgmm::eval::TemporalRoi troi;
+        troi.first = scene.description().warmup_frames;
+        rgbdgmm::eval::SequenceEvaluator e_chroma(w, h), e_margin(w, h), e_colour(w, h);
+        for (rgbdgmm::eval::SequenceEvaluator* e : {&e_chroma, &e_margin, &e_colour}) e->set_temporal_roi(troi);
+        for (int i = 0; i < scene.frame_count(); ++i) {
+            const rgbdgmm::synth::SyntheticFrame f = scene.render(i);
+            const rgbdgmm::ImageView colour = rgbdgmm::ImageView::bgr8(f.bgr.data(), w, h);
+            const rgbdgmm::ImageView depth = rgbdgmm::ImageView::depth16(f.depth_mm.data(), w, h);
+            const rgbdgmm::Result& r = chroma.apply(colour, depth);
+            e_chroma.add(i, r.fused_mask.data, f.ground_truth);
+            e_colour.add(i, r.colour_mask.data, f.ground_truth);
+            e_margin.add(i, margin.apply(colour, depth).fused_mask.data, f.ground_truth);
+        }
+        const double chroma_f1 = e_chroma.summary().f1, colour_f1 = e_colour.summary().f1;
+        MESSAGE(preset << ": F1 RGB " << colour_f1 << ", margin " << e_margin.summary().f1 << ", chroma " << chroma_f1);
+        CHECK(e_margin.summary().f1 < 0.1);
+        CHECK(chroma_f1 >= colour_f1 - 0.01);
+        CHECK(chroma_f1 > 0.5);
     }
 }
