@@ -88,6 +88,11 @@ if(TARGET rgbdgmm::opencv)
     target_include_directories(test_fuzz_yaml PRIVATE ${PROJECT_SOURCE_DIR}/examples/rgbdgmm)
     target_compile_definitions(test_fuzz_yaml PRIVATE RGBDGMM_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus")
     set_tests_properties(fuzz_yaml PROPERTIES TIMEOUT 120)
+    # The dataset readers on damaged tiny sequences the test writes itself (no
+    # seed files; fuzz/mutate.hpp wants the corpus path defined all the same).
+    rgbdgmm_add_test(fuzz_sequence test_fuzz_sequence.cpp LIBS opencv)
+    target_compile_definitions(test_fuzz_sequence PRIVATE RGBDGMM_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus")
+    set_tests_properties(fuzz_sequence PROPERTIES TIMEOUT 60)
 endif()
 
 # Backend cross-checks (threaded, and OpenCL where the target exists): every

@@ -46,8 +46,11 @@
 // differ between frames or between colour and depth (unless allowed), 8-bit and
 // 16-bit depth files mixed in one sequence, depth and
 // input counts that differ, wrong bit depth or channel count, a ground-truth
-// frame with no input frame, a malformed temporalROI.txt. open_*() checks the
-// file listing and decodes the first frame; read(i) checks frame i as it loads it.
+// frame with no input frame, a malformed temporalROI.txt, a folder with ROI.bmp
+// or temporalROI.txt but no input/, an image header (PNG, BMP, JPEG) declaring
+// a size other than the sequence's or, for a PNG, more than its bytes can hold
+// (refused before OpenCV allocates it). open_*() checks the file listing and
+// decodes the first frame; read(i) checks frame i as it loads it.
 #pragma once
 
 #include <rgbdgmm/eval/metrics.hpp>
@@ -62,6 +65,8 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -192,10 +197,74 @@ inline std::string type_text(const cv::Mat& m)
     return std::string(name) + ", " + std::to_string(m.channels()) + " channel(s)";
 }
 
-inline cv::Mat imread_checked(const fs::path& p, const char* what)
+/// The size a PNG, BMP or JPEG file's header declares; nothing for other
+/// formats or a header that does not tell.
+struct ImageHeader {
+    cv::Size size;
+    bool png = false;
+};
+
+inline std::optional<ImageHeader> read_image_header(const fs::path& p)
+{
+    std::ifstream f(p, std::ios::binary);
+    std::vector<unsigned char> h(64 * 1024);  // a JPEG's frame header may follow EXIF and ICC segments
+    f.read(reinterpret_cast<char*>(h.data()), static_cast<std::streamsize>(h.size()));
+    h.resize(static_cast<std::size_t>(f.gcount()));
+    const auto be = [&](std::size_t at, int bytes) {
+        std::int64_t v = 0;
+        for (int k = 0; k < bytes; ++k) v = v << 8 | h[at + static_cast<std::size_t>(k)];
+        return v;
+    };
+    const auto le = [&](std::size_t at, int bytes) {
+        std::int64_t v = 0;
+        for (int k = bytes - 1; k >= 0; --k) v = v << 8 | h[at + static_cast<std::size_t>(k)];
+        return bytes == 4 ? static_cast<std::int64_t>(static_cast<std::int32_t>(v)) : v;
+    };
+    const auto header = [](std::int64_t w, std::int64_t ht, bool png) -> std::optional<ImageHeader> {
+        if (w <= 0 || ht <= 0 || w > 2147483647 || ht > 2147483647) return std::nullopt;
+        return ImageHeader{cv::Size(static_cast<int>(w), static_cast<int>(ht)), png};
+    };
+    static const unsigned char png_signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+    if (h.size() >= 24 && std::equal(png_signature, png_signature + 8, h.begin()))
+        return header(be(16, 4), be(20, 4), true);
+    if (h.size() >= 26 && h[0] == 'B' && h[1] == 'M') {
+        if (le(14, 4) == 12) return header(le(18, 2), le(20, 2), false);  // OS/2 header, 16-bit fields
+        return header(le(18, 4), std::abs(le(22, 4)), false);              // negative height: top-down rows
+    }
+    if (h.size() >= 4 && h[0] == 0xFF && h[1] == 0xD8) {
+        for (std::size_t at = 2; at + 9 < h.size() && h[at] == 0xFF;) {
+            const unsigned m = h[at + 1];
+            if (m >= 0xC0 && m <= 0xCF && m != 0xC4 && m != 0xC8 && m != 0xCC)  // a start of frame
+                return header(be(at + 7, 2), be(at + 5, 2), false);
+            if (m == 0xFF) at += 1;                                   // fill byte
+            else if (m == 0x01 || (m >= 0xD0 && m <= 0xD8)) at += 2;  // markers without a length
+            else at += 2 + static_cast<std::size_t>(be(at + 2, 2));
+        }
+    }
+    return std::nullopt;
+}
+
+/// Decodes an image file. OpenCV allocates the size a header declares (up to
+/// 2^30 pixels) before it finds that the file holds far less, so the header
+/// is checked first: against `expected` where the sequence fixes the size,
+/// and for a PNG against what its bytes can hold.
+inline cv::Mat imread_checked(const fs::path& p, const char* what, cv::Size expected = {},
+                              const char* expected_what = "")
 {
     std::error_code ec;
     if (!fs::is_regular_file(p, ec)) fail(std::string(what) + " file " + p.string() + " does not exist");
+    if (const auto header = read_image_header(p)) {
+        const std::string declares = std::string(what) + " file " + p.string() + " declares " +
+                                     size_text(header->size) + " in its header";
+        if (!expected.empty() && header->size != expected)
+            fail(declares + ", but " + expected_what + " are " + size_text(expected));
+        // Deflate expands at most 1032:1, and a PNG row holds a filter byte and at least a bit a pixel.
+        const auto file_bytes = static_cast<double>(fs::file_size(p, ec));
+        const double least_raw = static_cast<double>(header->size.height) * (1.0 + std::ceil(header->size.width / 8.0));
+        if (header->png && !ec && least_raw > 1032.0 * file_bytes)
+            fail(declares + ", more than its " + std::to_string(static_cast<long long>(file_bytes)) +
+                 " bytes can hold; expected a complete PNG file");
+    }
     cv::Mat m = cv::imread(p.string(), cv::IMREAD_UNCHANGED);
     if (m.empty())
         fail("cannot decode " + std::string(what) + " file " + p.string() +
@@ -431,7 +500,8 @@ public:
             check_depth_size(depth_size_, f0.depth);
         }
         if (!roi_file.empty()) {
-            cv::Mat roi = detail::to_labels(detail::imread_checked(roi_file, "ROI"), roi_file, "ROI");
+            cv::Mat roi = detail::to_labels(detail::imread_checked(roi_file, "ROI", size_, "the colour frames"),
+                                           roi_file, "ROI");
             if (roi.size() != size_)
                 detail::fail("ROI " + roi_file.string() + " is " + detail::size_text(roi.size()) +
                              ", but the colour frames are " + detail::size_text(size_) + " (" + f0.colour.string() +
@@ -451,13 +521,14 @@ public:
         FrameData d;
         d.index = index;
         d.number = f.number;
-        d.colour = detail::to_colour(detail::imread_checked(f.colour, "colour"), f.colour);
+        d.colour = detail::to_colour(
+            detail::imread_checked(f.colour, "colour", size_, "the sequence's colour frames"), f.colour);
         if (d.colour.size() != size_)
             detail::fail("colour frame " + f.colour.string() + " is " + detail::size_text(d.colour.size()) +
                          ", but the sequence's colour frames are " + detail::size_text(size_) + " (" +
                          files_.front().colour.string() + ")");
         if (has_depth_) {
-            const cv::Mat raw = detail::imread_checked(f.depth, "depth");
+            const cv::Mat raw = detail::imread_checked(f.depth, "depth", depth_size_, "the sequence's depth frames");
             // 8-bit depth is scaled by depth_mm_per_8bit_unit and 16-bit is
             // taken as millimetres: a mix of the two is almost surely a mistake.
             if (raw.depth() != depth_file_type_)
@@ -472,8 +543,9 @@ public:
                              files_.front().depth.string() + ")");
         }
         if (!f.ground_truth.empty()) {
-            d.ground_truth = detail::to_labels(detail::imread_checked(f.ground_truth, "ground-truth"),
-                                               f.ground_truth, "ground-truth");
+            d.ground_truth = detail::to_labels(
+                detail::imread_checked(f.ground_truth, "ground-truth", size_, "the colour frames"), f.ground_truth,
+                "ground-truth");
             if (d.ground_truth.size() != size_)
                 detail::fail("ground truth " + f.ground_truth.string() + " is " +
                              detail::size_text(d.ground_truth.size()) + ", but the colour frames are " +
@@ -767,6 +839,14 @@ inline std::unique_ptr<Sequence> open_sequence(const fs::path& path, const ReadO
         if (is_dir(path / "depth")) return open_sbm(path, options);
         return open_cdnet(path, options);
     }
+    // These lie beside input/ in the sbm and cdnet layouts: without input/ the
+    // folder is an incomplete sequence, whose ROI would otherwise be read as
+    // its one and only frame.
+    for (const char* marker : {"temporalROI.txt", "ROI.bmp", "ROI.png", "roi.bmp", "roi.png"})
+        if (is_file(path / marker))
+            fail(path.string() + " holds " + marker +
+                 " but no input/ folder; expected the SBM-RGBD or CDnet layout, with input/in%06d.png or "
+                 "input/in%06d.jpg beside it");
     if (!list_images(path).empty()) return open_image_folder(path, {}, {}, options);
     for (const char* name : {"rgb", "color", "colour", "images"}) {
         const fs::path colour = path / name;
