@@ -110,6 +110,15 @@ endif()
 target_sources(test_backends PRIVATE test_backends_matrix.cpp)
 # 10^5 frames on 8x8 pixels: the model's invariants after every frame.
 rgbdgmm_add_test(long_run test_long_run.cpp)
+# .ci/sanitize names the test programs it builds (RGBDGMM_SANITIZE_TESTS): one
+# target over them, so make builds them in parallel (the goals of one make
+# command line are built one after another).
+if(RGBDGMM_SANITIZE_TESTS)
+    add_custom_target(rgbdgmm_sanitize_tests)
+    foreach(t IN LISTS RGBDGMM_SANITIZE_TESTS)
+        add_dependencies(rgbdgmm_sanitize_tests test_${t})
+    endforeach()
+endif()
 # The lane count never changes a byte: the scalar backend's digest of every
 # cross-check run, built one lane wide, 8 lanes wide at the x86-64 baseline
 # (SSE2, so each lane vector spans two registers), and with this build's own

@@ -51,6 +51,17 @@ struct OpenCLCase {
 };
 #endif
 
+/// What differs between two runners after a frame, result and state; empty
+/// where nothing does.
+template <class Ref, class Got>
+std::string frame_difference(const Ref& ref, const Got& got)
+{
+    std::string report;
+    const bool same_result = compare_result(ref.result(), got.result(), report);
+    const bool same_state = compare_state(ref.state(), got.state(), report);
+    return same_result && same_state ? std::string() : report;
+}
+
 /// Runs `frames` frames of the scene through the scalar backend and Case's,
 /// comparing everything after each frame; gives the first difference, or
 /// nothing where every frame agreed.
@@ -66,10 +77,8 @@ std::string scene_difference(int w, int h, int frames)
         const double lr = schedule_rate(n);
         ref.apply(in, lr);
         got.apply(in, lr);
-        std::string report;
-        const bool same_result = compare_result(ref.result(), got.result(), report);
-        const bool same_state = compare_state(ref.state(), got.state(), report);
-        if (!same_result || !same_state)
+        const std::string report = frame_difference(ref, got);
+        if (!report.empty())
             return Case::name() + " " + policy_name<P>() + " " + std::to_string(w) + "x" + std::to_string(h) +
                    " frame " + std::to_string(n) + " differs from the scalar backend:\n" + report;
     }
@@ -218,10 +227,8 @@ bool adversarial_run(int w, int h)
         const FrameParams fp = adversarial_params(n);
         ref.apply_raw(in, fp);
         got.apply_raw(in, fp);
-        std::string report;
-        const bool same_result = compare_result(ref.result(), got.result(), report);
-        const bool same_state = compare_state(ref.state(), got.state(), report);
-        if (!same_result || !same_state) {
+        const std::string report = frame_difference(ref, got);
+        if (!report.empty()) {
             FAIL_CHECK(Case::name() << " " << policy_name<P>() << " " << w << "x" << h << " adversarial frame " << n
                                     << " differs from the scalar backend:\n"
                                     << report);

@@ -31,6 +31,18 @@ constexpr bool sanitizing = true;
 constexpr bool sanitizing = false;
 #endif
 
+/// Marsaglia's xorshift32: cheap, deterministic noise for the test scenes.
+struct XorShift32 {
+    std::uint32_t state = 1u;  // never 0
+    std::uint32_t next()
+    {
+        state ^= state << 13;
+        state ^= state >> 17;
+        state ^= state << 5;
+        return state;
+    }
+};
+
 /// A deterministic scene: a textured static background at 2-3 m, a box
 /// walking and bouncing across it at 1.2 m, Gaussian-ish sensor noise on
 /// colour and depth, global illumination steps, and depth holes (random
@@ -38,7 +50,7 @@ constexpr bool sanitizing = false;
 class Scene {
 public:
     Scene(int width, int height, std::uint32_t seed = 12345u)
-        : w_(width), h_(height), seed_(seed), rng_(1u),
+        : w_(width), h_(height), seed_(seed),
           colour_stride_(width * 3 + 5), depth16_stride_(width * 2 + 6), depth32_stride_(width * 4 + 8),
           colour_(static_cast<std::size_t>(colour_stride_) * height),
           depth16_(static_cast<std::size_t>(depth16_stride_ / 2) * height),
@@ -50,7 +62,7 @@ public:
     /// the same frame.
     void render(int n)
     {
-        rng_ = (seed_ ^ (static_cast<std::uint32_t>(n) * 2654435761u)) | 1u;
+        rng_.state = (seed_ ^ (static_cast<std::uint32_t>(n) * 2654435761u)) | 1u;
         const int bw = std::max(1, w_ / 4);
         const int bh = std::max(1, h_ / 3);
         const int travel = std::max(1, w_ - bw);
@@ -117,13 +129,7 @@ public:
     }
 
 private:
-    std::uint32_t next()
-    {
-        rng_ ^= rng_ << 13;
-        rng_ ^= rng_ >> 17;
-        rng_ ^= rng_ << 5;
-        return rng_;
-    }
+    std::uint32_t next() { return rng_.next(); }
     /// Sum of three uniforms: bell-shaped, spread about `sigma`.
     float noise(float sigma)
     {
@@ -134,7 +140,7 @@ private:
 
     int w_, h_;
     std::uint32_t seed_;
-    std::uint32_t rng_;
+    XorShift32 rng_;
     int colour_stride_, depth16_stride_, depth32_stride_;
     std::vector<std::uint8_t> colour_;
     std::vector<std::uint16_t> depth16_;

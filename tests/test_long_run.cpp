@@ -69,14 +69,8 @@ public:
     }
 
 private:
-    std::uint32_t next()
-    {
-        rng_ ^= rng_ << 13;
-        rng_ ^= rng_ >> 17;
-        rng_ ^= rng_ << 5;
-        return rng_;
-    }
-    std::uint32_t rng_ = 2463534242u;
+    std::uint32_t next() { return rng_.next(); }
+    XorShift32 rng_{2463534242u};
     std::vector<std::uint8_t> bgr_;
     std::vector<float> metres_;
 };
