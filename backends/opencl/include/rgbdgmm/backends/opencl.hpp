@@ -707,11 +707,12 @@ struct OpenCLBackend {
                 const bool registered = mode == Mode::foreground;
                 cl_mem depth_mask = registered ? s.registered_mask.device.get() : s.depth_mask.device.get();
                 cl_mem depth_margin = registered ? s.registered_margin.device.get() : s.depth_margin.device.get();
-                const cl_uint zero = 0;
-                opencl::check(clEnqueueFillBuffer(compute_.get(), fusion_counts_.get(), &zero, sizeof zero, 0,
-                                                  2 * sizeof zero, 0, nullptr, nullptr),
-                              "clEnqueueFillBuffer(fusion counts)");
-                if constexpr (P::counts_frame) {  // otherwise the rule sees a share of 0
+                // Without counting, the counts stay the zeros clear() left: a share of 0.
+                if constexpr (P::counts_frame) {
+                    const cl_uint zero = 0;
+                    opencl::check(clEnqueueFillBuffer(compute_.get(), fusion_counts_.get(), &zero, sizeof zero, 0,
+                                                      2 * sizeof zero, 0, nullptr, nullptr),
+                                  "clEnqueueFillBuffer(fusion counts)");
                     cl_kernel c = count_kernel_.get();
                     set_arg(c, 0, s.colour_mask.device.get());
                     set_arg(c, 1, depth_margin);
@@ -918,7 +919,7 @@ struct OpenCLBackend {
         {
             for (cl_mem m : {colour_.weight.get(), colour_.variance.get(), colour_.mean.get(), colour_.modes.get(),
                              depth_.weight.get(), depth_.variance.get(), depth_.mean.get(), depth_.modes.get(),
-                             fusion_counter_.get(), fusion_output_.get()}) {
+                             fusion_counter_.get(), fusion_output_.get(), fusion_counts_.get()}) {
                 std::size_t bytes = 0;
                 opencl::check(clGetMemObjectInfo(m, CL_MEM_SIZE, sizeof bytes, &bytes, nullptr), "clGetMemObjectInfo");
                 const cl_uchar zero = 0;

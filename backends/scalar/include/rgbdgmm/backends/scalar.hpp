@@ -196,12 +196,6 @@ inline const Plane<float>& fusion_depth_margin(const Result& out)
 struct FusionCounts {
     unsigned colour_only = 0;
     unsigned readings = 0;
-    FusionCounts& operator+=(const FusionCounts& o)
-    {
-        colour_only += o.colour_only;
-        readings += o.readings;
-        return *this;
-    }
     float share() const { return rgbdgmm_fusion_share(colour_only, readings); }
 };
 

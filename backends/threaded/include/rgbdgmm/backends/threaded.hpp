@@ -247,14 +247,13 @@ struct ThreadedBackend {
         {
             float share = 0.0f;
             if constexpr (P::counts_frame) {
-                const int bands = band_count(height_);
-                std::vector<scalar::FusionCounts> counts(static_cast<std::size_t>(bands));
-                pool_.run(bands, [&](int b) {
-                    counts[static_cast<std::size_t>(b)] = scalar::fusion_counts(out, cut(height_, bands, b), cut(height_, bands, b + 1));
+                std::atomic<unsigned> colour_only{0}, readings{0};
+                on_bands(height_, [&](int y0, int y1) {
+                    const scalar::FusionCounts c = scalar::fusion_counts(out, y0, y1);
+                    colour_only += c.colour_only;
+                    readings += c.readings;
                 });
-                scalar::FusionCounts total;
-                for (const scalar::FusionCounts& c : counts) total += c;
-                share = total.share();
+                share = rgbdgmm_fusion_share(colour_only.load(), readings.load());
             }
             on_bands(height_, [&](int y0, int y1) { scalar::output_rows<P>(state_, in, out, share, y0, y1); });
         }
