@@ -229,6 +229,27 @@ rgbdgmm::synth::Scene short_scene(const std::string& preset, int frames)
     return rgbdgmm::synth::Scene(cfg);
 }
 
+/// Calls f(index, frame, colour, depth) for every frame of the scene in turn.
+template <class F>
+void for_each_frame(const rgbdgmm::synth::Scene& scene, F&& f)
+{
+    for (int i = 0; i < scene.frame_count(); ++i) {
+        const rgbdgmm::synth::SyntheticFrame frame = scene.render(i);
+        f(i, frame, rgbdgmm::ImageView::bgr8(frame.bgr.data(), scene.width(), scene.height()),
+          rgbdgmm::ImageView::depth16(frame.depth_mm.data(), scene.width(), scene.height()));
+    }
+}
+
+/// An evaluator that scores the frames after the scene's warm-up.
+rgbdgmm::eval::SequenceEvaluator after_warmup(const rgbdgmm::synth::Scene& scene)
+{
+    rgbdgmm::eval::SequenceEvaluator e(scene.width(), scene.height());
+    rgbdgmm::eval::TemporalRoi troi;
+    troi.first = scene.description().warmup_frames;
+    e.set_temporal_roi(troi);
+    return e;
+}
+
 }  // namespace
 
 TEST_CASE_TEMPLATE("Fusion policies: threaded backend equals scalar byte for byte", P, MarginPolicy, VetoPolicy)
@@ -240,14 +261,12 @@ TEST_CASE_TEMPLATE("Fusion policies: threaded backend equals scalar byte for byt
     opt.threads = 2;
     rgbdgmm::Segmenter<P, rgbdgmm::ThreadedBackend> threaded(w, h, rgbdgmm::Params{}, opt);
     std::size_t differing = 0;
-    for (int i = 0; i < scene.frame_count(); ++i) {
-        const rgbdgmm::synth::SyntheticFrame f = scene.render(i);
-        const rgbdgmm::ImageView colour = rgbdgmm::ImageView::bgr8(f.bgr.data(), w, h);
-        const rgbdgmm::ImageView depth = rgbdgmm::ImageView::depth16(f.depth_mm.data(), w, h);
+    for_each_frame(scene, [&](int, const rgbdgmm::synth::SyntheticFrame&, const rgbdgmm::ImageView& colour,
+                              const rgbdgmm::ImageView& depth) {
         const std::vector<std::uint8_t> a = scalar.apply(colour, depth).fused_mask.data;
         const std::vector<std::uint8_t>& b = threaded.apply(colour, depth).fused_mask.data;
         for (std::size_t p = 0; p < a.size(); ++p) differing += a[p] != b[p];
-    }
+    });
     CHECK(differing == 0);
     const rgbdgmm::State sa = scalar.state(), sb = threaded.state();
     CHECK(sa.fusion_counter == sb.fusion_counter);
@@ -263,20 +282,16 @@ TEST_CASE("MarginFusion beats List 1 on the camouflage scenes")
         const int w = scene.width(), h = scene.height();
         rgbdgmm::Segmenter<List1Policy, rgbdgmm::ScalarBackend> list1(w, h);
         rgbdgmm::Segmenter<MarginPolicy, rgbdgmm::ScalarBackend> margin(w, h);
-        rgbdgmm::eval::TemporalRoi troi;
-        troi.first = scene.description().warmup_frames;
-        rgbdgmm::eval::SequenceEvaluator e_list1(w, h), e_margin(w, h), e_colour(w, h), e_depth(w, h);
-        for (rgbdgmm::eval::SequenceEvaluator* e : {&e_list1, &e_margin, &e_colour, &e_depth}) e->set_temporal_roi(troi);
-        for (int i = 0; i < scene.frame_count(); ++i) {
-            const rgbdgmm::synth::SyntheticFrame f = scene.render(i);
-            const rgbdgmm::ImageView colour = rgbdgmm::ImageView::bgr8(f.bgr.data(), w, h);
-            const rgbdgmm::ImageView depth = rgbdgmm::ImageView::depth16(f.depth_mm.data(), w, h);
+        rgbdgmm::eval::SequenceEvaluator e_list1 = after_warmup(scene), e_margin = after_warmup(scene),
+                                         e_colour = after_warmup(scene), e_depth = after_warmup(scene);
+        for_each_frame(scene, [&](int i, const rgbdgmm::synth::SyntheticFrame& f, const rgbdgmm::ImageView& colour,
+                                  const rgbdgmm::ImageView& depth) {
             const rgbdgmm::Result& r = list1.apply(colour, depth);
             e_list1.add(i, r.fused_mask.data, f.ground_truth);
             e_colour.add(i, r.colour_mask.data, f.ground_truth);
             e_depth.add(i, r.depth_mask.data, f.ground_truth);
             e_margin.add(i, margin.apply(colour, depth).fused_mask.data, f.ground_truth);
-        }
+        });
         const double list1_f1 = e_list1.summary().f1, margin_f1 = e_margin.summary().f1;
         MESSAGE(preset << ": F1 RGB " << e_colour.summary().f1 << ", D " << e_depth.summary().f1 << ", list1 " << list1_f1
                        << ", margin " << margin_f1);
@@ -299,19 +314,15 @@ TEST_CASE("ChromaFusion keeps what depth cannot resolve, where margin vetoes it"
         const int w = scene.width(), h = scene.height();
         rgbdgmm::Segmenter<ChromaPolicy, rgbdgmm::ScalarBackend> chroma(w, h);
         rgbdgmm::Segmenter<MarginPolicy, rgbdgmm::ScalarBackend> margin(w, h);
-        rgbdgmm::eval::TemporalRoi troi;
-        troi.first = scene.description().warmup_frames;
-        rgbdgmm::eval::SequenceEvaluator e_chroma(w, h), e_margin(w, h), e_colour(w, h);
-        for (rgbdgmm::eval::SequenceEvaluator* e : {&e_chroma, &e_margin, &e_colour}) e->set_temporal_roi(troi);
-        for (int i = 0; i < scene.frame_count(); ++i) {
-            const rgbdgmm::synth::SyntheticFrame f = scene.render(i);
-            const rgbdgmm::ImageView colour = rgbdgmm::ImageView::bgr8(f.bgr.data(), w, h);
-            const rgbdgmm::ImageView depth = rgbdgmm::ImageView::depth16(f.depth_mm.data(), w, h);
+        rgbdgmm::eval::SequenceEvaluator e_chroma = after_warmup(scene), e_margin = after_warmup(scene),
+                                         e_colour = after_warmup(scene);
+        for_each_frame(scene, [&](int i, const rgbdgmm::synth::SyntheticFrame& f, const rgbdgmm::ImageView& colour,
+                                  const rgbdgmm::ImageView& depth) {
             const rgbdgmm::Result& r = chroma.apply(colour, depth);
             e_chroma.add(i, r.fused_mask.data, f.ground_truth);
             e_colour.add(i, r.colour_mask.data, f.ground_truth);
             e_margin.add(i, margin.apply(colour, depth).fused_mask.data, f.ground_truth);
-        }
+        });
         const double chroma_f1 = e_chroma.summary().f1, colour_f1 = e_colour.summary().f1;
         MESSAGE(preset << ": F1 RGB " << colour_f1 << ", margin " << e_margin.summary().f1 << ", chroma " << chroma_f1);
         CHECK(e_margin.summary().f1 < 0.1);
