@@ -103,7 +103,7 @@ struct DepthFirst {
         s->output = in->depth_valid ? in->depth : in->colour;
         return s->output;
     }
-    static std::string opencl_source()
+    static std::string kernel_source()
     {
         return "RGBDGMM_INLINE int depth_first(const rgbdgmm_fusion_input* in, rgbdgmm_fusion_state* s)\n"
                "{ s->output = in->depth_valid ? in->depth : in->colour; return s->output; }\n"
@@ -115,7 +115,7 @@ struct DepthFirst {
 struct Broken {
     static constexpr const char* name = "broken";
     static int fuse(const rgbdgmm_fusion_input*, rgbdgmm_fusion_state*) { return 0; }
-    static std::string opencl_source() { return "#define RGBDGMM_FUSE(in, state) no_such_function(in)\n"; }
+    static std::string kernel_source() { return "#define RGBDGMM_FUSE(in, state) no_such_function(in)\n"; }
 };
 
 }  // namespace

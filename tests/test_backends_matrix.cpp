@@ -159,7 +159,7 @@ namespace {
 /// cross-check must tell them apart.
 struct MarginOnHostVetoOnDevice : MarginFusion {
     static constexpr const char* name = "margin_vs_veto";
-    static std::string opencl_source() { return DepthVeto::opencl_source(); }
+    static std::string kernel_source() { return DepthVeto::kernel_source(); }
 };
 
 }  // namespace

@@ -150,7 +150,7 @@ TEST_CASE("ChromaFusion: depth vetoes only what a change of light explains")
     CHECK(st.counter == 0);
     CHECK(st.output == 0);
     // The OpenCL text: its definition and exactly these thresholds.
-    const std::string src = R::opencl_source();
+    const std::string src = R::kernel_source();
     CHECK(src.find("RGBDGMM_INLINE int rgbdgmm_fuse_chroma(") != std::string::npos);
     CHECK(src.find("(16.0f / 16.0f), (8.0f / 16.0f), (64.0f / 16.0f), (8.0f / 16.0f), (32.0f / 1024.0f), "
                    "(102.0f / 1024.0f))") != std::string::npos);
@@ -196,8 +196,8 @@ TEST_CASE("Fusion rules keep the per-pixel state within its stored range")
 
 TEST_CASE("Fusion rules give OpenCL their own definition and exact thresholds")
 {
-    const std::string veto = rgbdgmm::DepthVeto::opencl_source();
-    const std::string margin = rgbdgmm::MarginFusion::opencl_source();
+    const std::string veto = rgbdgmm::DepthVeto::kernel_source();
+    const std::string margin = rgbdgmm::MarginFusion::kernel_source();
     for (const std::string* s : {&veto, &margin}) {
         CHECK(s->find("RGBDGMM_INLINE int rgbdgmm_fuse_margin(") != std::string::npos);
         CHECK(s->find("#define RGBDGMM_FUSE(in, state) rgbdgmm_fuse_margin((in), (state), ") != std::string::npos);

@@ -4,7 +4,7 @@
 //                             rgbdgmm::Depth16, rgbdgmm::MarginFusion>;
 //
 // Each type is what a user's own rule would be (policy.hpp): a static `name`,
-// a static `fuse` written in the kernel dialect, and `opencl_source()` giving
+// a static `fuse` written in the kernel dialect, and `kernel_source()` giving
 // the same rule's text to backends that compile it. The rules themselves live
 // in kernel/fusion_*.h.
 //
@@ -74,7 +74,7 @@ struct MarginRule {
     /// The rule's definition and a call with these thresholds. A sixteenth has
     /// at most four decimals, so the printed literals are exact: the same
     /// float bits as here.
-    static std::string opencl_source()
+    static std::string kernel_source()
     {
         return detail::fusion_margin_source() + "#define RGBDGMM_FUSE(in, state) rgbdgmm_fuse_margin((in), (state), " +
                literal(DepthForeground16) + ", " + literal(DepthVeto16) + ", " + literal(ColourAlone16) + ")\n";
@@ -122,7 +122,7 @@ struct ChromaRule {
         return rgbdgmm_fuse_chroma(in, state, depth_foreground, depth_veto, colour_alone, chroma_min, hue_min,
                                    relight_share);
     }
-    static std::string opencl_source()
+    static std::string kernel_source()
     {
         using detail::fraction_literal;
         return detail::fusion_chroma_source() + "#define RGBDGMM_FUSE(in, state) rgbdgmm_fuse_chroma((in), (state), " +

@@ -19,7 +19,7 @@
 // frame context (colour_only_share), which spares the backends a counting pass.
 //
 // The OpenCL backend compiles a rule from source, so a rule used there also
-// has `static std::string opencl_source()`: kernel-dialect text, compiled
+// has `static std::string kernel_source()`: kernel-dialect text, compiled
 // after kernel/compat.h ... kernel/fusion.h and pixel.h (their functions may
 // be called), that defines RGBDGMM_FUSE(in, state) - a function-like macro
 // (or a function of that name) taking `const rgbdgmm_fusion_input*` and
@@ -47,6 +47,7 @@ struct Mixtures {
 
 /// 8-bit colour, blue-green-red interleaved (cv::Mat CV_8UC3).
 struct ColourBgr8 {
+    static constexpr const char* name = "ColourBgr8";
     static constexpr PixelFormat format = PixelFormat::bgr8;
     static constexpr int channels = 3;
     static constexpr bool augmented = false;
@@ -56,25 +57,32 @@ struct ColourBgr8 {
 /// stream's millimetres scaled by Params::augmentedDepthScale as a 4th channel
 /// (0 where depth has no reading).
 struct AugmentedBgrd {
+    static constexpr const char* name = "AugmentedBgrd";
     static constexpr PixelFormat format = PixelFormat::bgr8;
     static constexpr int channels = 4;
     static constexpr bool augmented = true;
 };
 
-struct NoColour {};
+struct NoColour {
+    static constexpr const char* name = "NoColour";
+};
 
 /// 16-bit depth in millimetres, 0 = no reading (cv::Mat CV_16UC1).
 struct Depth16 {
+    static constexpr const char* name = "Depth16";
     static constexpr PixelFormat format = PixelFormat::depth16;
 };
 
 /// 32-bit float depth in metres; 0, NaN, negative or infinite = no reading
 /// (cv::Mat CV_32FC1). Modelled in millimetres like Depth16.
 struct DepthMetres32 {
+    static constexpr const char* name = "DepthMetres32";
     static constexpr PixelFormat format = PixelFormat::depth32f;
 };
 
-struct NoDepth {};
+struct NoDepth {
+    static constexpr const char* name = "NoDepth";
+};
 
 /// List 1 of the paper with hysteresis length K (the paper uses 3).
 template <int K>
@@ -88,7 +96,7 @@ struct Hysteresis {
     {
         return rgbdgmm_fuse_list1(in, state, K);
     }
-    static std::string opencl_source()
+    static std::string kernel_source()
     {
         return "#define RGBDGMM_FUSE(in, state) rgbdgmm_fuse_list1((in), (state), " + std::to_string(K) + ")\n";
     }

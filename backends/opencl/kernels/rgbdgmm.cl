@@ -5,7 +5,7 @@
  * Embedded at build time (cmake/embed_kernels.cmake) after compat.h,
  * params.h, state.h, mixture.h, fusion.h, pixel.h, atomic.h and
  * registration.h; the host puts the
- * fusion rule's source (policy.hpp, opencl_source()) between those and this
+ * fusion rule's source (policy.hpp, kernel_source()) between those and this
  * file. The policy arrives as -D defines:
  *   RGBDGMM_MODES            M
  *   RGBDGMM_COLOUR_CHANNELS  3, or 4 for the augmented B,G,R,D mixture

@@ -970,11 +970,11 @@ struct OpenCLBackend {
         {
             std::string s = opencl::embedded::kernel_headers;
             if constexpr (P::fuses) {
-                static_assert(std::is_same_v<decltype(P::fusion::opencl_source()), std::string>,
-                              "rgbdgmm::OpenCLBackend: the fusion rule needs `static std::string opencl_source()` "
+                static_assert(std::is_same_v<decltype(P::fusion::kernel_source()), std::string>,
+                              "rgbdgmm::OpenCLBackend: the fusion rule needs `static std::string kernel_source()` "
                               "defining RGBDGMM_FUSE(in, state) (see policy.hpp)");
                 s += "\n/* ---- fusion rule " + std::string(P::fusion::name) + " ---- */\n";
-                s += P::fusion::opencl_source();
+                s += P::fusion::kernel_source();
                 s += "\n";
             }
             s += opencl::embedded::kernel_wrappers;
