@@ -58,14 +58,10 @@ if(NOT OpenCL_FOUND)
 endif()
 if(OpenCL_FOUND)
     include(cmake/embed_kernels.cmake)
-    set(RGBDGMM_KERNEL_DIR ${CMAKE_CURRENT_SOURCE_DIR}/include/rgbdgmm/kernel)
     set(RGBDGMM_GENERATED_INCLUDE ${CMAKE_CURRENT_BINARY_DIR}/generated/include)
-    rgbdgmm_embed_kernels(OUTPUT ${RGBDGMM_GENERATED_INCLUDE}/rgbdgmm/backends/opencl_kernel_headers.hpp
-        NAME kernel_headers FILES ${RGBDGMM_KERNEL_DIR}/compat.h ${RGBDGMM_KERNEL_DIR}/params.h
-        ${RGBDGMM_KERNEL_DIR}/state.h ${RGBDGMM_KERNEL_DIR}/mixture.h ${RGBDGMM_KERNEL_DIR}/fusion.h
-        ${RGBDGMM_KERNEL_DIR}/pixel.h ${RGBDGMM_KERNEL_DIR}/atomic.h ${RGBDGMM_KERNEL_DIR}/registration.h)
-    rgbdgmm_embed_kernels(OUTPUT ${RGBDGMM_GENERATED_INCLUDE}/rgbdgmm/backends/opencl_kernel_wrappers.hpp
-        NAME kernel_wrappers FILES ${CMAKE_CURRENT_SOURCE_DIR}/backends/opencl/kernels/rgbdgmm.cl)
+    rgbdgmm_embed_kernel(OUTPUT ${RGBDGMM_GENERATED_INCLUDE}/rgbdgmm/backends/opencl_program.hpp NAME program
+        SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/backends/opencl/kernels/rgbdgmm.cl
+        INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/include)
     add_library(rgbdgmm_opencl INTERFACE)
     target_include_directories(rgbdgmm_opencl INTERFACE
         $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/backends/opencl/include>

@@ -1,13 +1,10 @@
-// rgbdgmm/depth.hpp - reading a depth frame of either layout as millimetres.
+// rgbdgmm/depth.hpp - reading a depth frame of any depth layout as millimetres.
 #pragma once
 
 #include <cstddef>
-#include <cstdint>
-#include <type_traits>
 
 #include "frame.hpp"
-#include "kernel/pixel.h"
-#include "policy.hpp"
+#include "layout.hpp"
 
 namespace rgbdgmm {
 
@@ -15,12 +12,7 @@ namespace rgbdgmm {
 template <class DepthLayout>
 inline int load_depth_mm(const ImageView& depth, int x, int y, float* mm)
 {
-    static_assert(std::is_same_v<DepthLayout, Depth16> || std::is_same_v<DepthLayout, DepthMetres32>,
-                  "rgbdgmm::load_depth_mm: Depth16 or DepthMetres32");
-    if constexpr (std::is_same_v<DepthLayout, Depth16>)
-        return rgbdgmm_depth16_to_mm(depth.row<std::uint16_t>(y)[x], mm);
-    else
-        return rgbdgmm_depth_metres_to_mm(depth.row<float>(y)[x], mm);
+    return DepthLayout::to_mm(depth.row<typename DepthLayout::element>(y)[x], mm);
 }
 
 /// A whole depth frame as dense float millimetres, 0 = no reading.

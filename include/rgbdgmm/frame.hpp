@@ -12,55 +12,30 @@
 #include <string>
 #include <vector>
 
+#include "layout.hpp"
+#include "pixel_format.hpp"
+
 namespace rgbdgmm {
-
-enum class PixelFormat {
-    bgr8,     ///< 3 x uint8, blue-green-red (CV_8UC3)
-    depth16,  ///< uint16 millimetres, 0 = no reading (CV_16UC1)
-    depth32f, ///< float metres, 0/NaN = no reading (CV_32FC1)
-};
-
-inline std::size_t bytes_per_pixel(PixelFormat f)
-{
-    switch (f) {
-    case PixelFormat::bgr8: return 3;
-    case PixelFormat::depth16: return 2;
-    case PixelFormat::depth32f: return 4;
-    }
-    return 0;
-}
-
-inline std::size_t element_size(PixelFormat f) { return f == PixelFormat::bgr8 ? 1 : bytes_per_pixel(f); }
-
-inline const char* to_string(PixelFormat f)
-{
-    switch (f) {
-    case PixelFormat::bgr8: return "8-bit BGR (3 channels)";
-    case PixelFormat::depth16: return "16-bit depth in millimetres (1 channel)";
-    case PixelFormat::depth32f: return "32-bit float depth in metres (1 channel)";
-    }
-    return "unknown pixel format";
-}
 
 struct ImageView {
     const void* data = nullptr;
     int width = 0;
     int height = 0;
     std::ptrdiff_t stride = 0;  ///< bytes from one row to the next; 0 = width * bytes per pixel
-    PixelFormat format = PixelFormat::bgr8;
+    PixelFormat format;
 
-    static ImageView bgr8(const std::uint8_t* p, int w, int h, std::ptrdiff_t stride = 0)
+    /// A view of frames in layout L (its element type and pixel format).
+    template <class L>
+    static ImageView of(const typename L::element* p, int w, int h, std::ptrdiff_t stride = 0)
     {
-        return {p, w, h, stride, PixelFormat::bgr8};
+        return {p, w, h, stride, L::format};
     }
-    static ImageView depth16(const std::uint16_t* p, int w, int h, std::ptrdiff_t stride = 0)
-    {
-        return {p, w, h, stride, PixelFormat::depth16};
-    }
-    static ImageView depth32f(const float* p, int w, int h, std::ptrdiff_t stride = 0)
-    {
-        return {p, w, h, stride, PixelFormat::depth32f};
-    }
+    static ImageView bgr8(const std::uint8_t* p, int w, int h, std::ptrdiff_t stride = 0) { return of<ColourBgr8>(p, w, h, stride); }
+    static ImageView rgb8(const std::uint8_t* p, int w, int h, std::ptrdiff_t stride = 0) { return of<ColourRgb8>(p, w, h, stride); }
+    static ImageView bgra8(const std::uint8_t* p, int w, int h, std::ptrdiff_t stride = 0) { return of<ColourBgra8>(p, w, h, stride); }
+    static ImageView gray8(const std::uint8_t* p, int w, int h, std::ptrdiff_t stride = 0) { return of<Gray8>(p, w, h, stride); }
+    static ImageView depth16(const std::uint16_t* p, int w, int h, std::ptrdiff_t stride = 0) { return of<Depth16>(p, w, h, stride); }
+    static ImageView depth32f(const float* p, int w, int h, std::ptrdiff_t stride = 0) { return of<DepthMetres32>(p, w, h, stride); }
 
     bool empty() const { return data == nullptr || width <= 0 || height <= 0; }
     std::ptrdiff_t row_bytes() const
@@ -76,7 +51,7 @@ struct ImageView {
 
 /// Throws std::invalid_argument, naming `what`, unless `v` is a non-empty
 /// view of `expected` pixels, `width` x `height`, with a possible stride.
-inline void check_view(const ImageView& v, PixelFormat expected, int width, int height, const char* what)
+inline void check_view(const ImageView& v, const PixelFormat& expected, int width, int height, const char* what)
 {
     const std::string prefix = std::string("rgbdgmm: ") + what + " frame: ";
     const std::string wanted = std::string(to_string(expected)) + ", " + std::to_string(width) + "x" + std::to_string(height);

@@ -11,21 +11,25 @@
 
 namespace rgbdgmm {
 
-/// A view of a cv::Mat (no copy): CV_8UC3 -> bgr8, CV_16UC1 -> depth16,
-/// CV_32FC1 -> depth32f. An empty Mat gives an empty view, which apply()
-/// rejects with a message; any other type throws here.
+/// A view of a cv::Mat (no copy): CV_8UC3 -> ColourBgr8 (OpenCV's order),
+/// CV_8UC4 -> ColourBgra8, CV_8UC1 -> Gray8, CV_16UC1 -> Depth16, CV_32FC1 ->
+/// DepthMetres32. An empty Mat gives an empty view, which apply() rejects
+/// with a message; any other type throws here.
 inline ImageView view(const cv::Mat& m)
 {
     if (m.empty()) return ImageView{};
     if (m.dims != 2) throw std::invalid_argument("rgbdgmm: cv::Mat with " + std::to_string(m.dims) + " dimensions; expected a 2-D image");
     PixelFormat f;
     switch (m.type()) {
-    case CV_8UC3: f = PixelFormat::bgr8; break;
-    case CV_16UC1: f = PixelFormat::depth16; break;
-    case CV_32FC1: f = PixelFormat::depth32f; break;
+    case CV_8UC3: f = ColourBgr8::format; break;
+    case CV_8UC4: f = ColourBgra8::format; break;
+    case CV_8UC1: f = Gray8::format; break;
+    case CV_16UC1: f = Depth16::format; break;
+    case CV_32FC1: f = DepthMetres32::format; break;
     default:
         throw std::invalid_argument("rgbdgmm: cv::Mat of type " + cv::typeToString(m.type()) +
-                                    "; expected CV_8UC3 (BGR colour), CV_16UC1 (depth in mm) or CV_32FC1 (depth in metres)");
+                                    "; expected CV_8UC3 (BGR colour), CV_8UC4 (BGRA), CV_8UC1 (grey), CV_16UC1 (depth "
+                                    "in mm) or CV_32FC1 (depth in metres)");
     }
     return ImageView{m.data, m.cols, m.rows, static_cast<std::ptrdiff_t>(m.step[0]), f};
 }

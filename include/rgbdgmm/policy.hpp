@@ -4,11 +4,12 @@
 //   using P = rgbdgmm::Policy<rgbdgmm::Mixtures<5>, rgbdgmm::ColourBgr8,
 //                             rgbdgmm::Depth16, rgbdgmm::Hysteresis<3>>;
 //
-// Colour layouts: ColourBgr8 (OpenCV's channel order), AugmentedBgrd (one
-// 4-channel B,G,R,D mixture instead of two: the alternative the paper
-// compares against; it reads the depth stream given by the depth layout),
-// NoColour. Depth layouts: Depth16 (millimetres, 0 = no reading),
-// DepthMetres32 (float metres, 0/NaN = no reading), NoDepth.
+// Layouts (layout.hpp) say what the frames are and carry their own loaders:
+// colour ColourBgr8 (OpenCV's order), ColourRgb8, ColourBgra8, Gray8,
+// AugmentedBgrd (one 4-channel B,G,R,D mixture instead of two: the
+// alternative the paper compares against; it reads the depth stream given by
+// the depth layout) or NoColour; depth Depth16 (millimetres, 0 = no
+// reading), DepthMetres32 (float metres, 0/NaN = no reading) or NoDepth.
 // Fusion: Hysteresis<K> (List 1 of the paper) or a rule of your own: any type
 // with a static `int fuse(const rgbdgmm_fusion_input*, rgbdgmm_fusion_state*)`
 // written in the kernel dialect (kernel/compat.h) and a static `name`; see
@@ -33,6 +34,7 @@
 
 #include "config.hpp"
 #include "frame.hpp"
+#include "layout.hpp"
 #include "kernel/fusion.h"
 #include "kernel/mixture.h"
 
@@ -43,45 +45,6 @@ template <int M>
 struct Mixtures {
     static_assert(M >= 1 && M <= RGBDGMM_MAX_MODES, "rgbdgmm::Mixtures<M>: M must be between 1 and 8");
     static constexpr int count = M;
-};
-
-/// 8-bit colour, blue-green-red interleaved (cv::Mat CV_8UC3).
-struct ColourBgr8 {
-    static constexpr const char* name = "ColourBgr8";
-    static constexpr PixelFormat format = PixelFormat::bgr8;
-    static constexpr int channels = 3;
-    static constexpr bool augmented = false;
-};
-
-/// One joint mixture over (B, G, R, D): colour as ColourBgr8 and the depth
-/// stream's millimetres scaled by Params::augmentedDepthScale as a 4th channel
-/// (0 where depth has no reading).
-struct AugmentedBgrd {
-    static constexpr const char* name = "AugmentedBgrd";
-    static constexpr PixelFormat format = PixelFormat::bgr8;
-    static constexpr int channels = 4;
-    static constexpr bool augmented = true;
-};
-
-struct NoColour {
-    static constexpr const char* name = "NoColour";
-};
-
-/// 16-bit depth in millimetres, 0 = no reading (cv::Mat CV_16UC1).
-struct Depth16 {
-    static constexpr const char* name = "Depth16";
-    static constexpr PixelFormat format = PixelFormat::depth16;
-};
-
-/// 32-bit float depth in metres; 0, NaN, negative or infinite = no reading
-/// (cv::Mat CV_32FC1). Modelled in millimetres like Depth16.
-struct DepthMetres32 {
-    static constexpr const char* name = "DepthMetres32";
-    static constexpr PixelFormat format = PixelFormat::depth32f;
-};
-
-struct NoDepth {
-    static constexpr const char* name = "NoDepth";
 };
 
 /// List 1 of the paper with hysteresis length K (the paper uses 3).
@@ -126,12 +89,14 @@ struct is_mixtures : std::false_type {};
 template <int M>
 struct is_mixtures<Mixtures<M>> : std::true_type {};
 
-template <class T>
-constexpr bool is_colour_layout =
-    std::is_same_v<T, ColourBgr8> || std::is_same_v<T, AugmentedBgrd> || std::is_same_v<T, NoColour>;
-template <class T>
-constexpr bool is_depth_layout =
-    std::is_same_v<T, Depth16> || std::is_same_v<T, DepthMetres32> || std::is_same_v<T, NoDepth>;
+template <class L, class = void>
+struct augmented_layout : std::false_type {};
+template <class L>
+struct augmented_layout<L, std::void_t<decltype(L::augmented)>> : std::bool_constant<L::augmented> {};
+template <class L, class = void>
+struct colour_channels_of : std::integral_constant<int, 0> {};
+template <class L>
+struct colour_channels_of<L, std::void_t<decltype(L::channels)>> : std::integral_constant<int, L::channels> {};
 
 template <class T, class = void>
 struct is_fusion_rule : std::false_type {};
@@ -148,17 +113,23 @@ template <class MixturesT, class ColourT = ColourBgr8, class DepthT = Depth16, c
 struct Policy {
     static_assert(detail::is_mixtures<MixturesT>::value,
                   "rgbdgmm::Policy: the first parameter must be rgbdgmm::Mixtures<M>");
-    static_assert(detail::is_colour_layout<ColourT>,
-                  "rgbdgmm::Policy: the second parameter must be ColourBgr8, AugmentedBgrd or NoColour");
-    static_assert(detail::is_depth_layout<DepthT>,
-                  "rgbdgmm::Policy: the third parameter must be Depth16, DepthMetres32 or NoDepth");
+    static_assert(is_colour_layout<ColourT>,
+                  "rgbdgmm::Policy: the second parameter must be a colour layout (layout.hpp: ColourBgr8, ColourRgb8, "
+                  "ColourBgra8, Gray8, AugmentedBgrd) or NoColour");
+    static_assert(is_depth_layout<DepthT>,
+                  "rgbdgmm::Policy: the third parameter must be a depth layout (layout.hpp: Depth16, DepthMetres32) "
+                  "or NoDepth");
     static_assert(detail::is_fusion_rule<FusionT>::value,
                   "rgbdgmm::Policy: the fourth parameter must be a fusion rule: Hysteresis<K>, or a type with "
                   "static `name` and static `int fuse(const rgbdgmm_fusion_input*, rgbdgmm_fusion_state*)`");
-    static_assert(!(std::is_same_v<ColourT, NoColour> && std::is_same_v<DepthT, NoDepth>),
+    static_assert(ColourT::kind != LayoutKind::none || DepthT::kind != LayoutKind::none,
                   "rgbdgmm::Policy: NoColour and NoDepth together leave nothing to segment");
-    static_assert(!(std::is_same_v<ColourT, AugmentedBgrd> && std::is_same_v<DepthT, NoDepth>),
-                  "rgbdgmm::Policy: AugmentedBgrd takes its 4th channel from a depth layout (Depth16 or DepthMetres32)");
+    static constexpr bool has_colour = ColourT::kind == LayoutKind::colour;
+    static constexpr bool has_depth = DepthT::kind == LayoutKind::depth;
+    static constexpr bool augmented = detail::augmented_layout<ColourT>::value;
+    static_assert(!augmented || has_depth,
+                  "rgbdgmm::Policy: an augmented colour layout takes its 4th channel from a depth layout (Depth16 or "
+                  "DepthMetres32)");
 
     using mixtures = MixturesT;
     using colour_layout = ColourT;
@@ -166,16 +137,14 @@ struct Policy {
     using fusion = FusionT;
 
     static constexpr int modes = MixturesT::count;
-    static constexpr bool has_colour = !std::is_same_v<ColourT, NoColour>;
-    static constexpr bool has_depth = !std::is_same_v<DepthT, NoDepth>;
-    static constexpr bool augmented = std::is_same_v<ColourT, AugmentedBgrd>;
     /// A separate depth mixture (not folded into an augmented colour one).
     static constexpr bool depth_mixture = has_depth && !augmented;
     /// Both mixtures exist, so their masks are fused.
     static constexpr bool fuses = has_colour && depth_mixture;
     /// Fusion reads the frame context, so backends count it first.
     static constexpr bool counts_frame = fuses && fusion_uses_frame_context<FusionT>::value;
-    static constexpr int colour_channels = augmented ? 4 : (has_colour ? 3 : 0);
+    /// Observations per colour-mixture pixel: the layout's, plus depth when augmented.
+    static constexpr int colour_channels = detail::colour_channels_of<ColourT>::value + (augmented ? 1 : 0);
 };
 
 }  // namespace rgbdgmm

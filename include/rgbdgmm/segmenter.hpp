@@ -228,17 +228,20 @@ public:
     /// The masks of the last apply() or receive().
     const Result& result() const { return result_; }
 
-    /// The colour background (B,G,R, 8-bit; OpenCV's getBackgroundImage).
+    /// The colour background, 8-bit, as the model observes it: B,G,R for
+    /// every three-channel layout (OpenCV's getBackgroundImage), grey for Gray8.
     Plane<std::uint8_t> background_colour() const
     {
         static_assert(P::has_colour, "rgbdgmm::Segmenter::background_colour: this policy has no colour stream");
+        constexpr int channels = P::colour_layout::channels;
         const MixtureState& m = engine_.state().colour;
-        Plane<std::uint8_t> out(m.width, m.height, 3);
+        Plane<std::uint8_t> out(m.width, m.height, channels);
         float value[RGBDGMM_MAX_CHANNELS];
         for (int p = 0; p < m.plane(); ++p) {
             rgbdgmm_mixture_background(m.weight.data(), m.mean.data(), m.modes_used.data(), p, m.plane(), m.channels,
                                        static_cast<float>(params_.colour.backgroundRatio), value);
-            for (int c = 0; c < 3; ++c) out.data[static_cast<std::size_t>(p) * 3 + c] = static_cast<std::uint8_t>(rgbdgmm_round_clamp(value[c], 0, 255));
+            for (int c = 0; c < channels; ++c)
+                out.data[static_cast<std::size_t>(p) * channels + c] = static_cast<std::uint8_t>(rgbdgmm_round_clamp(value[c], 0, 255));
         }
         return out;
     }
@@ -416,7 +419,7 @@ private:
     }
 
     /// The depth frame registered into the colour grid, in the policy's own
-    /// depth layout (millimetres rounded to whole mm for Depth16).
+    /// depth layout (its from_mm: whole millimetres for Depth16).
     ImageView register_raw_depth(const ImageView& depth)
     {
         if constexpr (P::has_depth) {
@@ -424,16 +427,10 @@ private:
             registered_mm_.resize(static_cast<std::size_t>(width_) * height_);
             depth_to_mm<typename P::depth_layout>(depth, depth_mm_.data());
             registration_->register_depth(depth_mm_.data(), registered_mm_.data());
-            if constexpr (std::is_same_v<typename P::depth_layout, Depth16>) {
-                registered_depth16_.resize(registered_mm_.size());
-                for (std::size_t i = 0; i < registered_mm_.size(); ++i)
-                    registered_depth16_[i] = static_cast<std::uint16_t>(rgbdgmm_round_clamp(registered_mm_[i], 0, 65535));
-                return ImageView::depth16(registered_depth16_.data(), width_, height_);
-            } else {
-                registered_depth_.resize(registered_mm_.size());
-                for (std::size_t i = 0; i < registered_mm_.size(); ++i) registered_depth_[i] = registered_mm_[i] * 0.001f;
-                return ImageView::depth32f(registered_depth_.data(), width_, height_);
-            }
+            using Depth = typename P::depth_layout;
+            registered_depth_.resize(registered_mm_.size());
+            for (std::size_t i = 0; i < registered_mm_.size(); ++i) registered_depth_[i] = Depth::from_mm(registered_mm_[i]);
+            return ImageView::of<Depth>(registered_depth_.data(), width_, height_);
         }
         return depth;
     }
@@ -450,8 +447,7 @@ private:
     std::uint64_t frames_seen_ = 0;
     std::vector<float> depth_mm_;                 ///< the depth frame as float mm, for registration
     std::vector<float> registered_mm_;            ///< raw_depth order: registered depth, float mm
-    std::vector<std::uint16_t> registered_depth16_;  ///< ... in Depth16's layout
-    std::vector<float> registered_depth_;         ///< ... in DepthMetres32's layout
+    std::vector<layout_element_t<typename P::depth_layout>> registered_depth_;  ///< ... in the policy's depth layout
 };
 
 }  // namespace rgbdgmm

@@ -60,26 +60,14 @@ struct StatePolicy {
     bool operator!=(const StatePolicy& o) const { return !(*this == o); }
 };
 
-namespace detail {
-template <class L>
-constexpr const char* layout_name()
-{
-    if constexpr (std::is_same_v<L, ColourBgr8>) return "ColourBgr8";
-    else if constexpr (std::is_same_v<L, AugmentedBgrd>) return "AugmentedBgrd";
-    else if constexpr (std::is_same_v<L, NoColour>) return "NoColour";
-    else if constexpr (std::is_same_v<L, Depth16>) return "Depth16";
-    else if constexpr (std::is_same_v<L, DepthMetres32>) return "DepthMetres32";
-    else return "NoDepth";
-}
-}  // namespace detail
 
 template <class P>
 StatePolicy state_policy()
 {
     StatePolicy s;
     s.modes = P::modes;
-    s.colour = detail::layout_name<typename P::colour_layout>();
-    s.depth = detail::layout_name<typename P::depth_layout>();
+    s.colour = P::colour_layout::name;
+    s.depth = P::depth_layout::name;
     // A policy that fuses nothing keeps no fusion planes: its rule is moot.
     s.fusion = P::fuses ? P::fusion::name : "none";
     s.counter_limit = P::fuses ? fusion_counter_limit<typename P::fusion>::value : 0;

@@ -1,61 +1,55 @@
-/* backends/opencl/kernels/rgbdgmm.cl - the OpenCL backend's kernels: thin
- * __kernel wrappers, one work-item per pixel, around the shared per-pixel
- * code of include/rgbdgmm/kernel/ (the very text the scalar backend runs).
+/* backends/opencl/kernels/rgbdgmm.cl - the OpenCL backend's entry points,
+ * one work-item per pixel: each indexes its planes and calls the shared
+ * per-pixel code of include/rgbdgmm/kernel/ (the very text the host
+ * backends run).
  *
- * Embedded at build time (cmake/embed_kernels.cmake) after compat.h,
- * params.h, state.h, mixture.h, fusion.h, pixel.h, atomic.h and
- * registration.h; the host puts the
- * fusion rule's source (policy.hpp, kernel_source()) between those and this
- * file. The policy arrives as -D defines:
+ * The includes below are the whole program's headers, in their one order;
+ * the build's embedding step (cmake/embed_kernels.cmake) resolves them into
+ * a generated header, so nothing is read from disk at run time. The engine
+ * appends the fusion rule's kernel_source() (defining RGBDGMM_FUSE) and the
+ * definition of rgbdgmm_fuse_by_rule, declared below. The policy arrives as
+ * -D defines, each taken from the policy or its layouts (layout.hpp):
  *   RGBDGMM_MODES            M
- *   RGBDGMM_COLOUR_CHANNELS  3, or 4 for the augmented B,G,R,D mixture
- *   RGBDGMM_AUGMENTED        1 when colour carries depth as a 4th channel
- *   RGBDGMM_DEPTH_LAYOUT     0 none, 1 uint16 millimetres, 2 float metres
+ *   RGBDGMM_HAS_COLOUR       1 with a colour stream
+ *   RGBDGMM_COLOUR_T         the colour layout's element type
+ *   RGBDGMM_LOAD_COLOUR      its loader (kernel/pixel.h)
+ *   RGBDGMM_COLOUR_CHANNELS  observations per colour pixel, with depth when augmented
+ *   RGBDGMM_AUGMENTED        1 when colour carries depth as its last observation
+ *   RGBDGMM_HAS_DEPTH        1 with a depth stream
+ *   RGBDGMM_DEPTH_T          the depth layout's element type
+ *   RGBDGMM_DEPTH_TO_MM      its conversion to millimetres, and back:
+ *   RGBDGMM_DEPTH_FROM_MM
  *   RGBDGMM_FUSES            1 when colour and depth masks are fused
  * Frames arrive packed (row stride = width), so a pixel's index is its
  * offset in every plane and input.
  */
 #pragma OPENCL FP_CONTRACT OFF
 
-#if RGBDGMM_DEPTH_LAYOUT == 1
-typedef ushort rgbdgmm_depth_t;
-RGBDGMM_INLINE int rgbdgmm_load_depth(__global const rgbdgmm_depth_t* depth, int pixel, float* mm)
-{
-    return rgbdgmm_depth16_to_mm(depth[pixel], mm);
-}
-#elif RGBDGMM_DEPTH_LAYOUT == 2
-typedef float rgbdgmm_depth_t;
-RGBDGMM_INLINE int rgbdgmm_load_depth(__global const rgbdgmm_depth_t* depth, int pixel, float* mm)
-{
-    return rgbdgmm_depth_metres_to_mm(depth[pixel], mm);
-}
-#else
-typedef float rgbdgmm_depth_t;
-RGBDGMM_INLINE int rgbdgmm_load_depth(__global const rgbdgmm_depth_t* depth, int pixel, float* mm)
-{
-    (void)depth;
-    (void)pixel;
-    *mm = 0.0f;
-    return 0;
-}
-#endif
+#include "rgbdgmm/kernel/compat.h"
+#include "rgbdgmm/kernel/params.h"
+#include "rgbdgmm/kernel/state.h"
+#include "rgbdgmm/kernel/mixture.h"
+#include "rgbdgmm/kernel/fusion.h"
+#include "rgbdgmm/kernel/pixel.h"
+#include "rgbdgmm/kernel/atomic.h"
+#include "rgbdgmm/kernel/registration.h"
 
+#if RGBDGMM_HAS_COLOUR
 /* Colour (or augmented) mixture stage. */
 __kernel void rgbdgmm_colour_stage(__global float* weight, __global float* variance, __global float* mean,
-                                   __global uchar* modes_used, __global const uchar* colour,
-                                   __global const rgbdgmm_depth_t* depth, int plane, rgbdgmm_mixture_params p,
+                                   __global uchar* modes_used, __global const RGBDGMM_COLOUR_T* colour,
+                                   __global const RGBDGMM_DEPTH_T* depth, int plane, rgbdgmm_mixture_params p,
                                    float augmented_scale, __global uchar* mask, __global float* margin,
                                    __global float* chroma, __global float* hue)
 {
     const int pixel = (int)get_global_id(0);
     if (pixel >= plane) return;
     float obs[RGBDGMM_MAX_CHANNELS];
-    rgbdgmm_load_bgr8(colour, pixel, obs);
+    RGBDGMM_LOAD_COLOUR(colour, pixel, obs);
 #if RGBDGMM_AUGMENTED
-    {
-        float mm;
-        obs[3] = rgbdgmm_load_depth(depth, pixel, &mm) ? mm * augmented_scale : 0.0f;
-    }
+    float mm;
+    const int reading = RGBDGMM_DEPTH_TO_MM(depth[pixel], &mm);
+    obs[RGBDGMM_COLOUR_CHANNELS - 1] = rgbdgmm_augmented_depth(reading, mm, augmented_scale);
 #else
     (void)depth;
     (void)augmented_scale;
@@ -69,75 +63,75 @@ __kernel void rgbdgmm_colour_stage(__global float* weight, __global float* varia
     chroma[pixel] = c;
     hue[pixel] = h;
 }
+#endif
 
-/* Depth mixture stage: a pixel with no reading keeps its model, is labelled
- * background and gets the no-reading margin (as the scalar backend). */
+#if RGBDGMM_HAS_DEPTH
+/* Depth mixture stage (kernel/pixel.h: rgbdgmm_depth_label for a pixel
+ * with no reading). */
 __kernel void rgbdgmm_depth_stage(__global float* weight, __global float* variance, __global float* mean,
-                                  __global uchar* modes_used, __global const rgbdgmm_depth_t* depth, int plane,
+                                  __global uchar* modes_used, __global const RGBDGMM_DEPTH_T* depth, int plane,
                                   rgbdgmm_mixture_params p, __global uchar* mask, __global float* margin)
 {
     const int pixel = (int)get_global_id(0);
     if (pixel >= plane) return;
     float mm;
+    const int reading = RGBDGMM_DEPTH_TO_MM(depth[pixel], &mm);
     int label = RGBDGMM_LABEL_BACKGROUND;
     float m = RGBDGMM_MARGIN_NO_READING;
     float unused_chroma, unused_hue;
-    if (rgbdgmm_load_depth(depth, pixel, &mm))
+    if (reading)
         rgbdgmm_mixture_update(weight, variance, mean, modes_used, pixel, plane, RGBDGMM_MODES, 1, &mm, 1, p, &label, &m,
                                &unused_chroma, &unused_hue);
-    mask[pixel] = (uchar)label;
-    margin[pixel] = m;
+    mask[pixel] = (uchar)rgbdgmm_depth_label(reading, label);
+    margin[pixel] = rgbdgmm_depth_margin(reading, m);
 }
+#endif
 
 #if RGBDGMM_FUSES
-/* The frame context's counts (kernel/fusion.h), added into counts[0]
- * (colour only) and counts[1] (readings), which the host zeroes first.
- * Work-item i visits pixels i, i + stride, ...: neighbouring items read
- * neighbouring bytes, and one atomic per counter and item suffices. */
+/* The policy's rule: RGBDGMM_FUSE(in, state), defined after this file. */
+int rgbdgmm_fuse_by_rule(const rgbdgmm_fusion_input* in, rgbdgmm_fusion_state* state);
+
+/* The frame context's counts, added into counts[0] (colour only) and
+ * counts[1] (readings), which the host zeroes first. Work-item i visits
+ * pixels i, i + stride, ...: neighbouring items read neighbouring bytes, and
+ * one atomic per counter and item suffices. */
 __kernel void rgbdgmm_fusion_count_stage(__global const uchar* colour_mask, __global const float* depth_margin,
                                          volatile __global uint* counts, int plane, int stride)
 {
     uint colour_only = 0u;
     uint readings = 0u;
-    for (int p = (int)get_global_id(0); p < plane; p += stride) {
-        readings += (uint)rgbdgmm_fusion_has_reading(depth_margin[p]);
-        colour_only += (uint)rgbdgmm_fusion_colour_only(colour_mask[p], depth_margin[p]);
-    }
+    for (int p = (int)get_global_id(0); p < plane; p += stride)
+        rgbdgmm_fusion_count(p, colour_mask, depth_margin, &colour_only, &readings);
     if (colour_only) atomic_add(&counts[0], colour_only);
     if (readings) atomic_add(&counts[1], readings);
 }
 
-/* One pixel of fusion: the policy's rule through RGBDGMM_FUSE(in, state),
- * given the depth evidence (mask, margin, mm) in the colour grid. */
+/* One pixel of fusion, given its depth in mm in the colour grid. */
 RGBDGMM_INLINE void rgbdgmm_fuse_pixel(int pixel, __global const uchar* colour_mask, __global const float* colour_margin,
                                        __global const float* colour_chroma, __global const float* colour_hue,
                                        __global const uchar* depth_mask, __global const float* depth_margin,
                                        float depth_mm, __global const uint* counts, __global char* counter,
                                        __global uchar* output, __global uchar* fused)
 {
-    const rgbdgmm_fusion_input f = rgbdgmm_fusion_make_input(
-        colour_mask[pixel], colour_margin[pixel], colour_chroma[pixel], colour_hue[pixel], depth_mask[pixel],
-        depth_margin[pixel], depth_mm, rgbdgmm_fusion_share(counts[0], counts[1]));
-    rgbdgmm_fusion_state st;
-    st.counter = counter[pixel];
-    st.output = output[pixel];
-    const int out = RGBDGMM_FUSE(&f, &st);
-    counter[pixel] = (char)st.counter;
-    output[pixel] = (uchar)st.output;
-    fused[pixel] = (uchar)(out ? RGBDGMM_LABEL_FOREGROUND : RGBDGMM_LABEL_BACKGROUND);
+    rgbdgmm_fusion_input in;
+    rgbdgmm_fusion_state state;
+    rgbdgmm_fusion_load(pixel, colour_mask, colour_margin, colour_chroma, colour_hue, depth_mask, depth_margin, depth_mm,
+                        rgbdgmm_fusion_share(counts[0], counts[1]), counter, output, &in, &state);
+    const int out = rgbdgmm_fuse_by_rule(&in, &state);
+    rgbdgmm_fusion_store(pixel, &state, out, counter, output, fused);
 }
 
 /* Fusion stage, depth on the colour grid: its depth from the input frame. */
 __kernel void rgbdgmm_fuse_stage(__global const uchar* colour_mask, __global const float* colour_margin,
                                  __global const float* colour_chroma, __global const float* colour_hue,
                                  __global const uchar* depth_mask, __global const float* depth_margin,
-                                 __global const rgbdgmm_depth_t* depth, __global const uint* counts,
+                                 __global const RGBDGMM_DEPTH_T* depth, __global const uint* counts,
                                  __global char* counter, __global uchar* output, __global uchar* fused, int plane)
 {
     const int pixel = (int)get_global_id(0);
     if (pixel >= plane) return;
     float mm;
-    rgbdgmm_load_depth(depth, pixel, &mm);
+    RGBDGMM_DEPTH_TO_MM(depth[pixel], &mm);
     rgbdgmm_fuse_pixel(pixel, colour_mask, colour_margin, colour_chroma, colour_hue, depth_mask, depth_margin, mm,
                        counts, counter, output, fused);
 }
@@ -158,21 +152,23 @@ __kernel void rgbdgmm_fuse_registered_stage(__global const uchar* colour_mask, _
 }
 #endif
 
-/* ---- Registration (kernel/registration.h), one work-item per pixel ----
+#if RGBDGMM_HAS_DEPTH
+/* ---- Registration (kernel/registration.h) ----
  * The host fills zkey (and winner) with RGBDGMM_REG_NONE before the scatter;
  * each pass is its own launch on an in-order queue. */
 
-/* Pass 1 over the depth grid: the input frame as millimetres (kept in mm[]
- * for this work-item's own read), then the scatter. */
+/* Pass 1 over the depth grid: the input frame as millimetres (0 where no
+ * reading; kept in mm[] for this work-item's own read), then the scatter. */
 __kernel void rgbdgmm_reg_scatter_stage(rgbdgmm_reg_params p, __global const float* dir_x, __global const float* dir_y,
-                                        __global const float* dir_z, __global const rgbdgmm_depth_t* depth,
+                                        __global const float* dir_z, __global const RGBDGMM_DEPTH_T* depth,
                                         __global float* mm, __global uint* target, __global uint* zbits,
                                         volatile __global uint* zkey, int depth_pixels)
 {
     const int i = (int)get_global_id(0);
     if (i >= depth_pixels) return;
     float v;
-    mm[i] = rgbdgmm_load_depth(depth, i, &v) ? v : 0.0f;
+    RGBDGMM_DEPTH_TO_MM(depth[i], &v);
+    mm[i] = v;
     rgbdgmm_reg_scatter(&p, i, dir_x, dir_y, dir_z, mm, target, zbits, zkey);
 }
 
@@ -197,19 +193,15 @@ __kernel void rgbdgmm_reg_resolve_stage(rgbdgmm_reg_params p, int fill, __global
                         label_out, margin_out);
 }
 
-/* Pass 3 of the raw-depth order over the colour grid: the registered depth,
- * written in the policy's depth layout exactly as the host front end
- * converts it (whole mm for 16-bit, mm * 0.001f for float metres); mm_out is
- * scratch for the millimetres. */
+/* Pass 3 of the raw-depth order over the colour grid: the registered depth
+ * in the policy's depth layout (its from-mm conversion, as the host front end
+ * converts it); mm_out is scratch for the millimetres. */
 __kernel void rgbdgmm_reg_resolve_depth_stage(rgbdgmm_reg_params p, int fill, __global const uint* zkey,
-                                              __global float* mm_out, __global rgbdgmm_depth_t* depth_out)
+                                              __global float* mm_out, __global RGBDGMM_DEPTH_T* depth_out)
 {
     const int j = (int)get_global_id(0);
     if (j >= p.colour_width * p.colour_height) return;
     rgbdgmm_reg_resolve_depth(&p, j % p.colour_width, j / p.colour_width, fill, zkey, mm_out);
-#if RGBDGMM_DEPTH_LAYOUT == 1
-    depth_out[j] = (ushort)rgbdgmm_round_clamp(mm_out[j], 0, 65535);
-#else
-    depth_out[j] = mm_out[j] * 0.001f;
-#endif
+    depth_out[j] = RGBDGMM_DEPTH_FROM_MM(mm_out[j]);
 }
+#endif

@@ -11,8 +11,6 @@
  *                 MSVC's _InterlockedCompareExchange), relaxed ordering: the
  *                 buffers are only read after the pass that writes them has
  *                 been joined, which orders everything.
- * rgbdgmm_serial_min_u32 is the plain read-compare-write for single-threaded
- * loops; it leaves exactly the same bits as the atomic one.
  */
 #ifndef RGBDGMM_KERNEL_ATOMIC_H
 #define RGBDGMM_KERNEL_ATOMIC_H
@@ -55,10 +53,5 @@ RGBDGMM_INLINE void rgbdgmm_atomic_min_u32(rgbdgmm_u32* p, rgbdgmm_u32 v)
 #endif
 
 #endif /* __OPENCL_C_VERSION__ */
-
-RGBDGMM_INLINE void rgbdgmm_serial_min_u32(RGBDGMM_GLOBAL rgbdgmm_u32* p, rgbdgmm_u32 v)
-{
-    if (v < *p) *p = v;
-}
 
 #endif /* RGBDGMM_KERNEL_ATOMIC_H */

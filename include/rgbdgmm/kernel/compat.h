@@ -171,10 +171,6 @@ RGBDGMM_INLINE RGBDGMM_HOT rgbdgmm_vf rgbdgmm_vmaxf(rgbdgmm_vf a, rgbdgmm_vf b) 
 
 RGBDGMM_INLINE float rgbdgmm_minf(float a, float b) { return b < a ? b : a; }
 RGBDGMM_INLINE float rgbdgmm_maxf(float a, float b) { return a < b ? b : a; }
-RGBDGMM_INLINE float rgbdgmm_clampf(float v, float lo, float hi)
-{
-    return rgbdgmm_minf(rgbdgmm_maxf(v, lo), hi);
-}
 RGBDGMM_INLINE float rgbdgmm_absf(float v) { return v < 0.0f ? -v : v; }
 RGBDGMM_INLINE int rgbdgmm_mini(int a, int b) { return b < a ? b : a; }
 RGBDGMM_INLINE int rgbdgmm_maxi(int a, int b) { return a < b ? b : a; }

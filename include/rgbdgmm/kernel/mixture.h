@@ -28,8 +28,8 @@
  * weakest.
  *
  * Written as masked lane operations so that the host compiler runs it in
- * SIMD registers: bench_mixture against bench_mixture_one_lane measures what
- * that gains (about 6x at 16 lanes, 640x480 colour, M = 5).
+ * SIMD registers (bench/: bench_mixture against bench_mixture_one_lane
+ * measures what that gains).
  */
 #ifndef RGBDGMM_KERNEL_MIXTURE_H
 #define RGBDGMM_KERNEL_MIXTURE_H

@@ -93,8 +93,7 @@
 #include <utility>
 #include <vector>
 
-#include "rgbdgmm/backends/opencl_kernel_headers.hpp"   // generated: kernel/*.h
-#include "rgbdgmm/backends/opencl_kernel_wrappers.hpp"  // generated: kernels/rgbdgmm.cl
+#include "rgbdgmm/backends/opencl_program.hpp"  // generated: kernels/rgbdgmm.cl with kernel/*.h
 #include "rgbdgmm/frame.hpp"
 #include "rgbdgmm/kernel/registration.h"
 #include "rgbdgmm/params.hpp"
@@ -602,7 +601,7 @@ struct OpenCLBackend {
             cl_event ev_colour = nullptr;
             cl_event ev_depth = nullptr;
             if constexpr (P::has_colour) {
-                pack(in.colour, static_cast<std::uint8_t*>(s.colour.host), 3);
+                pack(in.colour, static_cast<std::uint8_t*>(s.colour.host), bytes_per_pixel(P::colour_layout::format));
                 check(clEnqueueWriteBuffer(upload_.get(), s.colour.device.get(), CL_FALSE, 0, s.colour.bytes,
                                            s.colour.host, 0, nullptr, &ev_colour),
                       "clEnqueueWriteBuffer");
@@ -966,31 +965,47 @@ struct OpenCLBackend {
 
         static std::size_t round_up(std::size_t n, std::size_t m) { return (n + m - 1) / m * m; }
 
+        /// The program: the embedded kernels, then the policy's fusion rule,
+        /// which defines RGBDGMM_FUSE for the kernels' rgbdgmm_fuse_by_rule.
         static std::string source()
         {
-            std::string s = opencl::embedded::kernel_headers;
+            std::string s = opencl::embedded::program;
             if constexpr (P::fuses) {
                 static_assert(std::is_same_v<decltype(P::fusion::kernel_source()), std::string>,
                               "rgbdgmm::OpenCLBackend: the fusion rule needs `static std::string kernel_source()` "
                               "defining RGBDGMM_FUSE(in, state) (see policy.hpp)");
                 s += "\n/* ---- fusion rule " + std::string(P::fusion::name) + " ---- */\n";
                 s += P::fusion::kernel_source();
-                s += "\n";
+                s += "\nint rgbdgmm_fuse_by_rule(const rgbdgmm_fusion_input* in, rgbdgmm_fusion_state* state)\n"
+                     "{\n    return RGBDGMM_FUSE(in, state);\n}\n";
             }
-            s += opencl::embedded::kernel_wrappers;
             return s;
+        }
+
+        /// The policy as the kernels' -D defines (rgbdgmm.cl's header), each
+        /// from the policy or what its layouts say of themselves.
+        static std::string policy_defines()
+        {
+            using Colour = typename P::colour_layout;
+            using Depth = typename P::depth_layout;
+            auto flag = [](bool b) { return std::string(b ? "1" : "0"); };
+            std::string d = "-DRGBDGMM_MODES=" + std::to_string(P::modes) + " -DRGBDGMM_HAS_COLOUR=" + flag(P::has_colour) +
+                            " -DRGBDGMM_HAS_DEPTH=" + flag(P::has_depth) + " -DRGBDGMM_AUGMENTED=" + flag(P::augmented) +
+                            " -DRGBDGMM_FUSES=" + flag(P::fuses);
+            if constexpr (P::has_colour)
+                d += std::string(" -DRGBDGMM_COLOUR_T=") + Colour::kernel_element + " -DRGBDGMM_LOAD_COLOUR=" +
+                     Colour::kernel_load + " -DRGBDGMM_COLOUR_CHANNELS=" + std::to_string(P::colour_channels);
+            if constexpr (P::has_depth)
+                d += std::string(" -DRGBDGMM_DEPTH_T=") + Depth::kernel_element + " -DRGBDGMM_DEPTH_TO_MM=" +
+                     Depth::kernel_to_mm + " -DRGBDGMM_DEPTH_FROM_MM=" + Depth::kernel_from_mm;
+            else
+                d += " -DRGBDGMM_DEPTH_T=float";  // the colour stage's unused depth argument
+            return d;
         }
 
         void build()
         {
-            const int depth_layout = std::is_same_v<typename P::depth_layout, Depth16>         ? 1
-                                     : std::is_same_v<typename P::depth_layout, DepthMetres32> ? 2
-                                                                                               : 0;
-            build_options_ = "-DRGBDGMM_MODES=" + std::to_string(P::modes) +
-                             " -DRGBDGMM_COLOUR_CHANNELS=" + std::to_string(P::has_colour ? P::colour_channels : 3) +
-                             " -DRGBDGMM_AUGMENTED=" + std::to_string(P::augmented ? 1 : 0) +
-                             " -DRGBDGMM_DEPTH_LAYOUT=" + std::to_string(depth_layout) +
-                             " -DRGBDGMM_FUSES=" + std::to_string(P::fuses ? 1 : 0);
+            build_options_ = policy_defines();
             cl_device_fp_config fp = 0;
             opencl::check(clGetDeviceInfo(ctx_->device(), CL_DEVICE_SINGLE_FP_CONFIG, sizeof fp, &fp, nullptr),
                           "clGetDeviceInfo");
@@ -1050,7 +1065,7 @@ struct OpenCLBackend {
             const std::size_t nd = static_cast<std::size_t>(depth_plane_);
             slots_.resize(static_cast<std::size_t>(options_.pipeline_depth));
             for (Slot& s : slots_) {
-                if (P::has_colour) s.colour.create(c, upload_.get(), n * 3, true);
+                if constexpr (P::has_colour) s.colour.create(c, upload_.get(), n * bytes_per_pixel(P::colour_layout::format), true);
                 if constexpr (P::has_depth) s.depth.create(c, upload_.get(), nd * bytes_per_pixel(P::depth_layout::format), true);
                 if (P::has_colour) {
                     s.colour_mask.create(c, download_.get(), n, false);

@@ -125,19 +125,21 @@ void for_each_batch(int width, Batch&& batch)
 template <class P>
 void colour_rows(State& s, const FrameInputs& in, const FrameParams& fp, Result& out, int y0, int y1)
 {
+    using Colour = typename P::colour_layout;
     MixtureState& m = s.colour;
     const int width = m.width;
     for (int y = y0; y < y1; ++y) {
-        const std::uint8_t* row = in.colour.row<std::uint8_t>(y);
+        const auto* row = in.colour.row<typename Colour::element>(y);
         for_each_batch(width, [&](int x0, auto n) {
             LaneBatch b{};
             b.update = rgbdgmm_splati(-1);
             for (int l = 0; l < n; ++l) {
                 float obs[RGBDGMM_MAX_CHANNELS];
-                rgbdgmm_load_bgr8(row, x0 + l, obs);
+                Colour::load(row, x0 + l, obs);
                 if constexpr (P::augmented) {
                     float mm;
-                    obs[3] = load_depth_mm<typename P::depth_layout>(in.depth, x0 + l, y, &mm) ? mm * fp.augmented_depth_scale : 0.0f;
+                    const int reading = load_depth_mm<typename P::depth_layout>(in.depth, x0 + l, y, &mm);
+                    obs[Colour::channels] = rgbdgmm_augmented_depth(reading, mm, fp.augmented_depth_scale);
                 }
                 for (int c = 0; c < P::colour_channels; ++c) set_lane(b.x[c], l, obs[c]);
             }
@@ -151,8 +153,8 @@ void colour_rows(State& s, const FrameInputs& in, const FrameParams& fp, Result&
     }
 }
 
-/// Depth mixture on rows [y0, y1) of the depth frame. A pixel with no reading
-/// keeps its model, is labelled background and gets the no-reading margin.
+/// Depth mixture on rows [y0, y1) of the depth frame (a pixel with no
+/// reading keeps its model: kernel/pixel.h, rgbdgmm_depth_label).
 template <class P>
 void depth_rows(State& s, const FrameInputs& in, const FrameParams& fp, Result& out, int y0, int y1)
 {
@@ -169,9 +171,9 @@ void depth_rows(State& s, const FrameInputs& in, const FrameParams& fp, Result& 
             const int first = y * width + x0;
             update_lanes<P::modes, 1>(m, first, n, fp.depth, b);
             for (int l = 0; l < n; ++l) {
-                const bool reading = lane(b.update, l) != 0;
-                out.depth_mask.data[first + l] = static_cast<std::uint8_t>(reading ? lane(b.label, l) : RGBDGMM_LABEL_BACKGROUND);
-                out.depth_margin.data[first + l] = reading ? lane(b.margin, l) : RGBDGMM_MARGIN_NO_READING;
+                const int reading = lane(b.update, l) != 0;
+                out.depth_mask.data[first + l] = static_cast<std::uint8_t>(rgbdgmm_depth_label(reading, lane(b.label, l)));
+                out.depth_margin.data[first + l] = rgbdgmm_depth_margin(reading, lane(b.margin, l));
             }
         });
     }
@@ -201,14 +203,11 @@ struct FusionCounts {
 
 inline FusionCounts fusion_counts(const Result& out, int y0, int y1)
 {
-    const Plane<float>& depth_margin = fusion_depth_margin(out);
-    const std::size_t begin = static_cast<std::size_t>(y0) * out.fused_mask.width;
-    const std::size_t end = static_cast<std::size_t>(y1) * out.fused_mask.width;
+    const float* depth_margin = fusion_depth_margin(out).data.data();
+    const std::uint8_t* colour_mask = out.colour_mask.data.data();
+    const int width = out.fused_mask.width;
     FusionCounts c;
-    for (std::size_t p = begin; p < end; ++p) {
-        c.readings += static_cast<unsigned>(rgbdgmm_fusion_has_reading(depth_margin.data[p]));
-        c.colour_only += static_cast<unsigned>(rgbdgmm_fusion_colour_only(out.colour_mask.data[p], depth_margin.data[p]));
-    }
+    for (int p = y0 * width; p < y1 * width; ++p) rgbdgmm_fusion_count(p, colour_mask, depth_margin, &c.colour_only, &c.readings);
     return c;
 }
 
@@ -219,8 +218,8 @@ void fuse_rows(State& s, const FrameInputs& in, Result& out, float share, int y0
 {
     const int width = out.fused_mask.width;
     const bool registered = !out.registered_depth_margin.empty();
-    const Plane<std::uint8_t>& depth_mask = fusion_depth_mask(out);
-    const Plane<float>& depth_margin = fusion_depth_margin(out);
+    const std::uint8_t* depth_mask = fusion_depth_mask(out).data.data();
+    const float* depth_margin = fusion_depth_margin(out).data.data();
     for (int y = y0; y < y1; ++y) {
         for (int x = 0; x < width; ++x) {
             const int p = y * width + x;
@@ -229,16 +228,13 @@ void fuse_rows(State& s, const FrameInputs& in, Result& out, float share, int y0
                 mm = out.registered_depth_mm.data[p];
             else
                 load_depth_mm<typename P::depth_layout>(in.depth, x, y, &mm);
-            const rgbdgmm_fusion_input f =
-                rgbdgmm_fusion_make_input(out.colour_mask.data[p], out.colour_margin.data[p], out.colour_chroma.data[p],
-                                          out.colour_hue.data[p], depth_mask.data[p], depth_margin.data[p], mm, share);
+            rgbdgmm_fusion_input f;
             rgbdgmm_fusion_state st;
-            st.counter = s.fusion_counter[p];
-            st.output = s.fusion_output[p];
+            rgbdgmm_fusion_load(p, out.colour_mask.data.data(), out.colour_margin.data.data(), out.colour_chroma.data.data(),
+                                out.colour_hue.data.data(), depth_mask, depth_margin, mm, share, s.fusion_counter.data(),
+                                s.fusion_output.data(), &f, &st);
             const int fused = P::fusion::fuse(&f, &st);
-            s.fusion_counter[p] = static_cast<std::int8_t>(st.counter);
-            s.fusion_output[p] = static_cast<std::uint8_t>(st.output);
-            out.fused_mask.data[p] = fused ? RGBDGMM_LABEL_FOREGROUND : RGBDGMM_LABEL_BACKGROUND;
+            rgbdgmm_fusion_store(p, &st, fused, s.fusion_counter.data(), s.fusion_output.data(), out.fused_mask.data.data());
         }
     }
 }
