@@ -8,6 +8,7 @@
 #include <doctest/doctest.h>
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/video/background_segm.hpp>
 
 #include <cstdio>
@@ -17,6 +18,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "rgbdgmm/opencv.hpp"
@@ -55,19 +57,40 @@ inline std::string first_difference(const cv::Mat& ours, const cv::Mat& theirs)
     return {};
 }
 
+/// What each side is given of a BGR frame for a colour layout: MOG2 the
+/// frame itself (grey for Gray8, which MOG2 then models in one channel), the
+/// segmenter the same pixels in its layout.
+template <class Colour>
+void layout_frames(const cv::Mat& bgr, cv::Mat& theirs, cv::Mat& ours)
+{
+    if constexpr (std::is_same_v<Colour, rgbdgmm::Gray8>) {
+        cv::cvtColor(bgr, theirs, cv::COLOR_BGR2GRAY);
+        ours = theirs;
+    } else {
+        theirs = bgr;
+        if constexpr (std::is_same_v<Colour, rgbdgmm::ColourRgb8>)
+            cv::cvtColor(bgr, ours, cv::COLOR_BGR2RGB);
+        else if constexpr (std::is_same_v<Colour, rgbdgmm::ColourBgra8>)
+            cv::cvtColor(bgr, ours, cv::COLOR_BGR2BGRA);
+        else
+            ours = bgr;
+    }
+}
+
 /// Runs both subtractors over every frame `next` gives (false = no more) and
 /// requires equal masks on every frame and equal background images every
 /// `background_every` frames and after the last. Returns the frame count.
-inline int require_identical(const std::function<bool(cv::Mat&)>& next, bool shadows, int background_every,
-                             const char* name)
+/// Colour: the layout the segmenter reads (layout_frames).
+template <class Colour = rgbdgmm::ColourBgr8>
+int require_identical(const std::function<bool(cv::Mat&)>& next, bool shadows, int background_every, const char* name)
 {
-    using P = rgbdgmm::Policy<rgbdgmm::Mixtures<5>, rgbdgmm::ColourBgr8, rgbdgmm::NoDepth>;
+    using P = rgbdgmm::Policy<rgbdgmm::Mixtures<5>, Colour, rgbdgmm::NoDepth>;
     cv::Ptr<cv::BackgroundSubtractorMOG2> theirs = cv::createBackgroundSubtractorMOG2();  // MOG2's defaults
     theirs->setDetectShadows(shadows);
     rgbdgmm::Params params;  // the same defaults, by name
     params.colour.detectShadows = shadows;
     std::unique_ptr<rgbdgmm::Segmenter<P, rgbdgmm::ScalarBackend>> ours;
-    cv::Mat frame, their_mask, their_background;
+    cv::Mat frame, their_frame, our_frame, their_mask, their_background;
     long foreground = 0, shadow = 0;
     int n = 0;
     auto compare_backgrounds = [&] {
@@ -78,8 +101,11 @@ inline int require_identical(const std::function<bool(cv::Mat&)>& next, bool sha
     };
     for (; next(frame); ++n) {
         if (!ours) ours = std::make_unique<rgbdgmm::Segmenter<P, rgbdgmm::ScalarBackend>>(frame.cols, frame.rows, params);
-        theirs->apply(frame, their_mask);
-        const cv::Mat mask = rgbdgmm::to_mat(ours->apply(rgbdgmm::view(frame)).fused_mask);
+        layout_frames<Colour>(frame, their_frame, our_frame);
+        theirs->apply(their_frame, their_mask);
+        const rgbdgmm::ImageView view = rgbdgmm::ImageView::of<Colour>(our_frame.ptr(), our_frame.cols, our_frame.rows,
+                                                                       static_cast<std::ptrdiff_t>(our_frame.step[0]));
+        const cv::Mat mask = rgbdgmm::to_mat(ours->apply(view).fused_mask);
         const std::string diff = first_difference(mask, their_mask);
         INFO(name << (shadows ? ", shadows on" : ", shadows off") << ", mask of frame " << n << ": " << diff);
         REQUIRE(diff.empty());
@@ -89,9 +115,9 @@ inline int require_identical(const std::function<bool(cv::Mat&)>& next, bool sha
     }
     REQUIRE(n > 0);
     if (n % background_every != 0) compare_backgrounds();
-    std::printf("OpenCV MOG2 on %s, shadows %s: %d frames, masks and background images identical "
+    std::printf("OpenCV MOG2 on %s, %s, shadows %s: %d frames, masks and background images identical "
                 "(%ld foreground, %ld shadow pixels)\n",
-                name, shadows ? "on" : "off", n, foreground, shadow);
+                name, Colour::name, shadows ? "on" : "off", n, foreground, shadow);
     // A clip where nothing moves would agree trivially.
     CHECK(foreground > 0);
     if (shadows) CHECK(shadow > 0);

@@ -18,3 +18,17 @@ TEST_CASE("identical to cv::BackgroundSubtractorMOG2 on all of vtest.avi, shadow
         CHECK(frames == 795);
     }
 }
+
+// The other colour layouts observe the same pixels: RGB and BGRA frames give
+// MOG2's masks on the BGR frame, grey frames MOG2's one-channel masks.
+TEST_CASE_TEMPLATE("ColourRgb8, ColourBgra8 and Gray8: identical to cv::BackgroundSubtractorMOG2 on vtest.avi", Colour,
+                   rgbdgmm::ColourRgb8, rgbdgmm::ColourBgra8, rgbdgmm::Gray8)
+{
+    const std::string path = mog2::find_or_skip({std::string(RGBDGMM_SHARED_DATA) + "/opencv-samples/vtest.avi",
+                                                 "/usr/share/doc/opencv-doc/examples/data/vtest.avi"},
+                                                "vtest.avi (apt-get install opencv-doc)");
+    cv::VideoCapture video(path);
+    REQUIRE(video.isOpened());
+    const int frames = mog2::require_identical<Colour>([&](cv::Mat& f) { return video.read(f); }, true, 200, "vtest.avi");
+    CHECK(frames == 795);
+}

@@ -40,7 +40,7 @@ namespace rgbdgmm {
 /// meaningful to a segmenter of the same policy.
 struct StatePolicy {
     int modes = 0;          ///< M; 0 = not recorded (a hand-made state)
-    std::string colour;     ///< colour layout: "ColourBgr8", "AugmentedBgrd", "NoColour"
+    std::string colour;     ///< colour layout's name (layout.hpp), e.g. "ColourBgr8", "NoColour"
     std::string depth;      ///< depth layout: "Depth16", "DepthMetres32", "NoDepth"
     std::string fusion;     ///< the fusion rule's name; "none" where nothing is fused
     int counter_limit = 127;  ///< the rule's counter range [-limit, limit]
