@@ -107,7 +107,7 @@ else()
     rgbdgmm_add_test(registration_backends test_registration_backends.cpp LIBS rgbdgmm::threaded)
 endif()
 # The other M and every fusion rule: a second translation unit, compiled in parallel.
-target_sources(test_backends PRIVATE test_backends_matrix.cpp)
+target_sources(test_backends PRIVATE test_backends_matrix.cpp test_backends_layouts.cpp)
 # 10^5 frames on 8x8 pixels: the model's invariants after every frame.
 rgbdgmm_add_test(long_run test_long_run.cpp)
 # .ci/sanitize names the test programs it builds (RGBDGMM_SANITIZE_TESTS): one

@@ -117,12 +117,27 @@ public:
     ImageView depth16() const { return ImageView::depth16(depth16_.data(), w_, h_, depth16_stride_); }
     ImageView depth32() const { return ImageView::depth32f(depth32_.data(), w_, h_, depth32_stride_); }
 
+    /// The colour frame in colour layout L, encoded from the B,G,R render by
+    /// the layout's encode_bgr8 (rows padded, so strides are exercised).
+    template <class L>
+    ImageView colour_as() const
+    {
+        const int bpp = L::format.bytes_per_pixel;
+        const std::ptrdiff_t stride = static_cast<std::ptrdiff_t>(w_) * bpp + 3;
+        encoded_.resize(static_cast<std::size_t>(stride) * h_);
+        for (int y = 0; y < h_; ++y)
+            for (int x = 0; x < w_; ++x)
+                L::encode_bgr8(colour_.data() + static_cast<std::size_t>(y) * colour_stride_ + 3 * x,
+                               encoded_.data() + static_cast<std::size_t>(y) * stride + static_cast<std::size_t>(x) * bpp);
+        return ImageView::of<L>(encoded_.data(), w_, h_, stride);
+    }
+
     /// The inputs a policy P takes.
     template <class P>
     FrameInputs inputs() const
     {
         FrameInputs in;
-        if constexpr (P::has_colour) in.colour = colour();
+        if constexpr (P::has_colour) in.colour = colour_as<typename P::colour_layout>();
         if constexpr (std::is_same_v<typename P::depth_layout, Depth16>) in.depth = depth16();
         if constexpr (std::is_same_v<typename P::depth_layout, DepthMetres32>) in.depth = depth32();
         return in;
@@ -143,6 +158,7 @@ private:
     XorShift32 rng_;
     int colour_stride_, depth16_stride_, depth32_stride_;
     std::vector<std::uint8_t> colour_;
+    mutable std::vector<std::uint8_t> encoded_;  ///< colour_as's frame
     std::vector<std::uint16_t> depth16_;
     std::vector<float> depth32_;
 };
@@ -444,6 +460,16 @@ void for_each_layout(F&& f)
                   Policy<Mixtures<M>, AugmentedBgrd, DepthMetres32>>(f);
 }
 
+/// The colour layouts besides ColourBgr8, for M Gaussians: alone and with
+/// each depth layout.
+template <int M, class F>
+void for_each_other_colour_layout(F&& f)
+{
+    for_each_type<Policy<Mixtures<M>, ColourRgb8, NoDepth>, Policy<Mixtures<M>, ColourRgb8, Depth16>,
+                  Policy<Mixtures<M>, ColourBgra8, DepthMetres32>, Policy<Mixtures<M>, Gray8, NoDepth>,
+                  Policy<Mixtures<M>, Gray8, Depth16>>(f);
+}
+
 /// What a rule's name leaves out: Hysteresis<K>'s K.
 template <class Rule>
 struct rule_suffix {
@@ -457,16 +483,7 @@ struct rule_suffix<Hysteresis<K>> {
 template <class P>
 std::string policy_name()
 {
-    std::string s = "M=" + std::to_string(P::modes) + " ";
-    if constexpr (P::augmented)
-        s += "AugmentedBgrd";
-    else if constexpr (P::has_colour)
-        s += "ColourBgr8";
-    else
-        s += "NoColour";
-    if constexpr (std::is_same_v<typename P::depth_layout, Depth16>) s += "+Depth16";
-    if constexpr (std::is_same_v<typename P::depth_layout, DepthMetres32>) s += "+DepthMetres32";
-    if constexpr (std::is_same_v<typename P::depth_layout, NoDepth>) s += "+NoDepth";
+    std::string s = "M=" + std::to_string(P::modes) + " " + P::colour_layout::name + "+" + P::depth_layout::name;
     if constexpr (P::fuses) s += std::string(" fusion ") + P::fusion::name + rule_suffix<typename P::fusion>::text();
     return s;
 }

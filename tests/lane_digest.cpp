@@ -79,5 +79,10 @@ int main()
         for_each_layout<3>(each);
         for_each_layout<5>(each);
     }
+    for (const auto& size : sizes) {
+        auto each = [&](auto tag) { run<typename decltype(tag)::type>(size[0], size[1], 300); };
+        for_each_other_colour_layout<3>(each);
+        for_each_other_colour_layout<5>(each);
+    }
     return 0;
 }
