@@ -1,0 +1,624 @@
+// rgbdgmm/backends/opencl/engine.hpp - OpenCLBackend and its Engine: one
+// work-item per pixel running the shared kernel/*.h text, the model kept in
+// device buffers (engine_buffers.hpp).
+//
+// Program. The kernels (backends/opencl/kernels/rgbdgmm.cl) are thin
+// wrappers around include/rgbdgmm/kernel/, embedded with it into generated
+// headers at build time (cmake/embed_kernels.cmake), so nothing is read from
+// disk at run time; the policy reaches them as -D options and its fusion
+// rule as kernel text. Each stage is a kernel of its own (colour mixture,
+// depth mixture, fusion).
+//
+// Pipeline (Fig. 4(a) of the paper). Each engine owns three in-order queues
+// (upload, compute, download) and `pipeline_depth` slots of pinned input and
+// output staging plus device frame buffers. enqueue() packs the frame into a
+// free slot's staging and enqueues upload -> colour stage -> depth stage ->
+// fusion -> download, linked by events, and returns at once: a kernel waits
+// for the uploads it reads, the compute queue orders the kernels, the
+// downloads wait for the frame's last kernel.
+//
+// Registration (segmenter.hpp's engine contract: process_registered and
+// process_raw_registered) runs the passes of kernel/registration.h as
+// kernels of their own (scatter, claim, resolve; rgbdgmm_reg_params by value,
+// its layout being 19 four-byte members in both languages), enqueued on the
+// compute queue between the depth mixture and fusion (foreground order) or
+// before the mixtures (raw-depth order), after zkey/winner are filled with
+// RGBDGMM_REG_NONE. The lookup table is uploaded once per engine and
+// Registration. The registered planes download with the masks.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <cstring>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "rgbdgmm/backends/opencl/context.hpp"
+#include "rgbdgmm/backends/opencl/device.hpp"
+#include "rgbdgmm/backends/opencl/engine_buffers.hpp"
+#include "rgbdgmm/backends/opencl/error.hpp"
+#include "rgbdgmm/backends/opencl/handle.hpp"
+#include "rgbdgmm/backends/opencl/kernel_args.hpp"
+#include "rgbdgmm/backends/opencl/staging.hpp"
+#include "rgbdgmm/backends/opencl_kernel_headers.hpp"   // generated: kernel/*.h
+#include "rgbdgmm/backends/opencl_kernel_wrappers.hpp"  // generated: kernels/rgbdgmm.cl
+#include "rgbdgmm/frame.hpp"
+#include "rgbdgmm/kernel/registration.h"
+#include "rgbdgmm/params.hpp"
+#include "rgbdgmm/policy.hpp"
+#include "rgbdgmm/registration.hpp"
+#include "rgbdgmm/segmenter.hpp"
+#include "rgbdgmm/state.hpp"
+
+namespace rgbdgmm {
+
+/// Backend tag: OpenCL device (see rgbdgmm/backends/opencl.hpp).
+struct OpenCLBackend {
+    static constexpr const char* name = "opencl";
+    struct Options {
+        int platform = -1;  ///< with device: an explicit choice; -1 = environment / default
+        int device = -1;
+        /// Refuse a device that cannot round like the host (see rgbdgmm/backends/opencl.hpp).
+        bool require_bit_exact = true;
+        /// Frames that may be in flight in a pipelined engine (at least 1).
+        int pipeline_depth = 3;
+    };
+
+    template <class P>
+    class Engine {
+    public:
+        Engine(int width, int height, int depth_width, int depth_height, const Options& options = {})
+            : width_(width), height_(height), plane_(width * height), depth_width_(depth_width),
+              depth_height_(depth_height), depth_plane_(depth_width * depth_height), options_(options)
+        {
+            if (P::augmented && (depth_width != width || depth_height != height))
+                throw std::invalid_argument("rgbdgmm: OpenCLBackend: the augmented B,G,R,D mixture needs depth on the "
+                                            "colour grid (register raw depth first)");
+            if (options.pipeline_depth < 1)
+                throw std::invalid_argument("rgbdgmm: OpenCLBackend: pipeline_depth = " +
+                                            std::to_string(options.pipeline_depth) + "; expected >= 1");
+            const opencl::DeviceInfo info = opencl::choose_device(options.platform, options.device);
+            if (!info.bit_exact && options.require_bit_exact)
+                throw std::runtime_error("rgbdgmm: OpenCL device " + info.platform_name + " / " + info.name +
+                                         " cannot reproduce the host's float results (CL_DEVICE_SINGLE_FP_CONFIG lacks " +
+                                         info.missing +
+                                         "); choose another device or set Options::require_bit_exact = false");
+            ctx_ = opencl::context_for(info);
+            build();
+            allocate();
+        }
+        ~Engine()
+        {
+            if (compute_) clFinish(compute_.get());
+            if (upload_) clFinish(upload_.get());
+            if (download_) clFinish(download_.get());
+            for (Slot& s : slots_) s.release();
+        }
+        static_assert(sizeof(rgbdgmm_reg_params) == 19 * 4 && std::is_trivially_copyable_v<rgbdgmm_reg_params>,
+                      "rgbdgmm_reg_params must be 19 four-byte members, as OpenCL C lays it out");
+        Engine(const Engine&) = delete;
+        Engine& operator=(const Engine&) = delete;
+
+        /// Synchronous: one frame in, its result out (no frame may be in flight).
+        void process(const FrameInputs& in, const FrameParams& fp, Result& out)
+        {
+            if (in_flight() != 0)
+                throw std::logic_error("rgbdgmm: OpenCLBackend: process() while pipelined frames are in flight; "
+                                       "receive them first");
+            if (P::has_depth && (depth_width_ != width_ || depth_height_ != height_))
+                throw std::logic_error("rgbdgmm: OpenCLBackend: depth and colour grids differ; call process_registered");
+            submit(in, fp);
+            receive(out);
+        }
+
+        /// Foreground order (segmenter.hpp's engine contract): the mixtures,
+        /// the registration passes and fusion on the registered planes, all
+        /// on the device; out.registered_* must be allocated (colour grid).
+        void process_registered(const FrameInputs& in, const FrameParams& fp, const Registration& reg, Result& out)
+        {
+            static_assert(P::depth_mixture, "OpenCLBackend::process_registered: the policy has no depth mixture");
+            synchronous_only();
+            prepare(reg, depth_width_, depth_height_);
+            enqueue(in, fp, Mode::foreground, reg);
+            receive(out);
+        }
+        /// Raw-depth order (segmenter.hpp's engine contract): in.depth in the
+        /// depth grid is registered on the device, converted to the policy's
+        /// depth layout there, and fed to every stage of process().
+        void process_raw_registered(const FrameInputs& in, const FrameParams& fp, const Registration& reg, Result& out)
+        {
+            static_assert(P::has_depth, "OpenCLBackend::process_raw_registered: the policy has no depth stream");
+            synchronous_only();
+            prepare(reg, reg.depth_width(), reg.depth_height());
+            enqueue(in, fp, Mode::raw_depth, reg);
+            receive(out);
+        }
+
+        /// Enqueues one frame and returns without waiting. Throws
+        /// std::logic_error when pipeline_depth frames are already in flight.
+        void submit(const FrameInputs& in, const FrameParams& fp)
+        {
+            if (P::has_depth && (depth_width_ != width_ || depth_height_ != height_))
+                throw std::logic_error("rgbdgmm: OpenCLBackend: submit() takes frames on one grid; registered frames "
+                                       "go through process_registered");
+            enqueue(in, fp, Mode::none, nullptr);
+        }
+
+    private:
+        using MixtureBuffers = opencl::detail::MixtureBuffers;
+        using Slot = opencl::detail::Slot;
+        using RegBuffers = opencl::detail::RegBuffers;
+        enum class Mode { none, foreground, raw_depth };
+
+        void synchronous_only() const
+        {
+            if (in_flight() != 0)
+                throw std::logic_error("rgbdgmm: OpenCLBackend: a registered frame while pipelined frames are in "
+                                       "flight; receive them first");
+        }
+
+        void enqueue(const FrameInputs& in, const FrameParams& fp, Mode mode, const Registration& reg)
+        {
+            enqueue(in, fp, mode, &reg);
+        }
+        void enqueue(const FrameInputs& in, const FrameParams& fp, Mode mode, const Registration* reg)
+        {
+            if (full())
+                throw std::logic_error("rgbdgmm: OpenCLBackend: " + std::to_string(slots_.size()) +
+                                       " frames in flight; receive() one before submitting more");
+            Slot& s = slots_[head_ % slots_.size()];
+            upload(in, s);
+            s.registered = mode == Mode::foreground;
+            cl_mem depth_in = P::has_depth ? s.depth.device.get() : dummy_.get();
+            if constexpr (P::has_depth) {
+                if (mode == Mode::raw_depth) depth_in = register_raw_depth(*reg, s);
+            }
+            if constexpr (P::has_colour) colour_stage(fp, s, depth_in);
+            if constexpr (P::depth_mixture) {
+                depth_stage(fp, s, depth_in);
+                if (mode == Mode::foreground) register_depth_foreground(*reg, s);
+            }
+            if constexpr (P::counts_frame) count_stage(s);
+            if constexpr (P::fuses) fuse_stage(s, depth_in);
+            clFlush(compute_.get());
+            download(s);
+            s.busy = true;
+            ++head_;
+        }
+
+        /// Packs the frame into the slot's pinned staging and enqueues its uploads.
+        void upload(const FrameInputs& in, Slot& s)
+        {
+            auto write = [&](opencl::detail::Staged& to, opencl::detail::Event& done) {
+                cl_event ev = nullptr;
+                opencl::check(clEnqueueWriteBuffer(upload_.get(), to.device.get(), CL_FALSE, 0, to.bytes, to.host, 0,
+                                                   nullptr, &ev),
+                              "clEnqueueWriteBuffer");
+                done.reset(ev);
+            };
+            if constexpr (P::has_colour) {
+                pack(in.colour, static_cast<std::uint8_t*>(s.colour.host), 3);
+                write(s.colour, s.ev_up_colour);
+            }
+            if constexpr (P::has_depth) {
+                pack(in.depth, static_cast<std::uint8_t*>(s.depth.host), bytes_per_pixel(P::depth_layout::format));
+                write(s.depth, s.ev_up_depth);
+            }
+            clFlush(upload_.get());
+        }
+        /// Raw-depth order: registers the uploaded depth frame into the colour
+        /// grid (same layout) and returns it; every stage then reads it.
+        cl_mem register_raw_depth(const Registration& reg, Slot& s)
+        {
+            reset_keys(false);
+            scatter(reg, s.depth.device.get(), s.ev_up_depth.get());
+            cl_kernel k = resolve_depth_kernel_.get();
+            opencl::set_args(k, reg.params(), cl_int(reg.fills_cracks() ? 1 : 0), reg_.zkey.get(),
+                             reg_.registered_mm.get(), reg_.registered_depth.get());
+            launch("resolve_depth", k, reg_.colour_global, &s.ev_compute);
+            return reg_.registered_depth.get();
+        }
+        /// Stage 1: the colour (or augmented B,G,R,D) mixture.
+        void colour_stage(const FrameParams& fp, Slot& s, cl_mem depth_in)
+        {
+            cl_kernel k = colour_kernel_.get();
+            opencl::set_args(k, colour_.weight.get(), colour_.variance.get(), colour_.mean.get(), colour_.modes.get(),
+                             s.colour.device.get(), depth_in, cl_int(plane_), fp.colour, fp.augmented_depth_scale,
+                             s.colour_mask.device.get(), s.colour_margin.device.get(), s.colour_chroma.device.get(),
+                             s.colour_hue.device.get());
+            launch("colour", k, round_up(static_cast<std::size_t>(plane_), 64), &s.ev_compute,
+                   {s.ev_up_colour.get(), P::augmented ? s.ev_up_depth.get() : nullptr});
+        }
+        /// Stage 2: the depth mixture, on the depth grid.
+        void depth_stage(const FrameParams& fp, Slot& s, cl_mem depth_in)
+        {
+            cl_kernel k = depth_kernel_.get();
+            opencl::set_args(k, depth_.weight.get(), depth_.variance.get(), depth_.mean.get(), depth_.modes.get(),
+                             depth_in, cl_int(depth_plane_), fp.depth, s.depth_mask.device.get(),
+                             s.depth_margin.device.get());
+            launch("depth", k, round_up(static_cast<std::size_t>(depth_plane_), 64), &s.ev_compute,
+                   {s.ev_up_depth.get()});
+        }
+        /// Foreground order: the depth foreground into the colour grid (the
+        /// depth frame as uploaded, the masks the depth stage wrote).
+        void register_depth_foreground(const Registration& reg, Slot& s)
+        {
+            reset_keys(true);
+            scatter(reg, s.depth.device.get(), nullptr);
+            cl_kernel c = claim_kernel_.get();
+            opencl::set_args(c, reg_.target.get(), reg_.zbits.get(), reg_.zkey.get(), reg_.winner.get(),
+                             cl_int(reg_.depth_pixels));
+            launch("claim", c, reg_.depth_global, &s.ev_compute);
+            cl_kernel r = resolve_kernel_.get();
+            opencl::set_args(r, reg.params(), cl_int(reg.fills_cracks() ? 1 : 0), reg_.zkey.get(), reg_.winner.get(),
+                             s.depth_mask.device.get(), s.depth_margin.device.get(), s.registered_mm.device.get(),
+                             s.registered_mask.device.get(), s.registered_margin.device.get());
+            launch("resolve", r, reg_.colour_global, &s.ev_compute);
+        }
+        /// The frame's two counts for the fusion rule's frame context, from
+        /// zero. Rules that do not count keep the zeros clear() left: a share of 0.
+        void count_stage(Slot& s)
+        {
+            const cl_uint zero = 0;
+            opencl::check(clEnqueueFillBuffer(compute_.get(), fusion_counts_.get(), &zero, sizeof zero, 0,
+                                              2 * sizeof zero, 0, nullptr, nullptr),
+                          "clEnqueueFillBuffer(fusion counts)");
+            cl_kernel c = count_kernel_.get();
+            opencl::set_args(c, s.colour_mask.device.get(), s.fusion_depth_margin(), fusion_counts_.get(),
+                             cl_int(plane_), cl_int(count_global_));
+            launch("fusion_count", c, count_global_, &s.ev_compute);
+        }
+        /// Stage 3: fusion (on the registered planes in the foreground order).
+        void fuse_stage(Slot& s, cl_mem depth_in)
+        {
+            cl_kernel k = s.registered ? fuse_registered_kernel_.get() : fuse_kernel_.get();
+            opencl::set_args(k, s.colour_mask.device.get(), s.colour_margin.device.get(), s.colour_chroma.device.get(),
+                             s.colour_hue.device.get(), s.fusion_depth_mask(), s.fusion_depth_margin(),
+                             s.registered ? s.registered_mm.device.get() : depth_in, fusion_counts_.get(),
+                             fusion_counter_.get(), fusion_output_.get(), s.fused_mask.device.get(), cl_int(plane_));
+            launch(s.registered ? "fuse_registered" : "fuse", k, round_up(static_cast<std::size_t>(plane_), 64),
+                   &s.ev_compute);
+        }
+        /// Downloads every output of the slot once the frame is computed.
+        void download(Slot& s)
+        {
+            cl_event computed = s.ev_compute.get();
+            opencl::detail::Event last;
+            for (opencl::detail::Staged* o : s.outputs()) {
+                if (o->bytes == 0) continue;
+                if (!s.registered && (o == &s.registered_mm || o == &s.registered_mask || o == &s.registered_margin))
+                    continue;
+                cl_event e = nullptr;
+                opencl::check(clEnqueueReadBuffer(download_.get(), o->device.get(), CL_FALSE, 0, o->bytes, o->host, 1,
+                                                  &computed, &e),
+                              "clEnqueueReadBuffer");
+                last.reset(e);
+            }
+            s.ev_download = std::move(last);
+            clFlush(download_.get());
+        }
+
+        /// One launch of `k` over `global` work-items on the compute queue,
+        /// after those of `after` that are not null (the upload queue's
+        /// events; the compute queue orders the kernels among themselves).
+        /// Its event goes into *done, where given.
+        void launch(const char* stage, cl_kernel k, std::size_t global, opencl::detail::Event* done,
+                    std::array<cl_event, 2> after = {})
+        {
+            cl_event waits[2];
+            cl_uint count = 0;
+            for (cl_event e : after)
+                if (e) waits[count++] = e;
+            cl_event ev = nullptr;
+            const cl_int st = clEnqueueNDRangeKernel(compute_.get(), k, 1, nullptr, &global, nullptr, count,
+                                                     count ? waits : nullptr, done ? &ev : nullptr);
+            if (st != CL_SUCCESS) opencl::check(st, (std::string("clEnqueueNDRangeKernel(") + stage + ")").c_str());
+            if (done) done->reset(ev);
+        }
+        /// Pass 0 on the compute queue: no sample yet.
+        void reset_keys(bool with_winner)
+        {
+            const cl_uint none = RGBDGMM_REG_NONE;
+            const std::size_t bytes = reg_.colour_pixels * sizeof(cl_uint);
+            opencl::check(clEnqueueFillBuffer(compute_.get(), reg_.zkey.get(), &none, sizeof none, 0, bytes, 0, nullptr,
+                                              nullptr),
+                          "clEnqueueFillBuffer(zkey)");
+            if (with_winner)
+                opencl::check(clEnqueueFillBuffer(compute_.get(), reg_.winner.get(), &none, sizeof none, 0, bytes, 0,
+                                                  nullptr, nullptr),
+                              "clEnqueueFillBuffer(winner)");
+        }
+        /// Pass 1 over the depth grid, after the upload `after` (if any).
+        void scatter(const Registration& reg, cl_mem depth, cl_event after)
+        {
+            cl_kernel k = scatter_kernel_.get();
+            opencl::set_args(k, reg.params(), reg_.dir_x.get(), reg_.dir_y.get(), reg_.dir_z.get(), depth,
+                             reg_.mm.get(), reg_.target.get(), reg_.zbits.get(), reg_.zkey.get(),
+                             cl_int(reg_.depth_pixels));
+            launch("scatter", k, reg_.depth_global, nullptr, {after});
+        }
+        /// Device buffers for `reg` (built on its first use, kept while the
+        /// same Registration comes back), the registered output planes, and
+        /// depth upload staging of depth_w x depth_h.
+        void prepare(const Registration& reg, int depth_w, int depth_h)
+        {
+            if (reg.is_identity())
+                throw std::invalid_argument("rgbdgmm: OpenCLBackend: an identity registration needs no passes "
+                                            "(the Segmenter runs such data unregistered)");
+            if (reg.colour_width() != width_ || reg.colour_height() != height_ || reg.depth_width() != depth_w ||
+                reg.depth_height() != depth_h)
+                throw std::invalid_argument("rgbdgmm: OpenCLBackend: the registration's sizes do not match the engine's");
+            if (reg_.owner == &reg) return;
+            using opencl::detail::make_buffer;
+            cl_context c = ctx_->get();
+            const std::size_t nd = reg.depth_pixels();
+            const std::size_t nc = reg.colour_pixels();
+            reg_.depth_pixels = nd;
+            reg_.colour_pixels = nc;
+            reg_.depth_global = round_up(nd, 64);
+            reg_.colour_global = round_up(nc, 64);
+            auto upload = [&](opencl::detail::Mem& m, const std::vector<float>& v) {
+                m = make_buffer(c, CL_MEM_READ_ONLY, v.size() * sizeof(float));
+                opencl::check(clEnqueueWriteBuffer(compute_.get(), m.get(), CL_TRUE, 0, v.size() * sizeof(float), v.data(),
+                                                   0, nullptr, nullptr),
+                              "clEnqueueWriteBuffer(registration table)");
+            };
+            upload(reg_.dir_x, reg.dir_x());
+            upload(reg_.dir_y, reg.dir_y());
+            upload(reg_.dir_z, reg.dir_z());
+            reg_.mm = make_buffer(c, CL_MEM_READ_WRITE, nd * sizeof(float));
+            reg_.target = make_buffer(c, CL_MEM_READ_WRITE, nd * sizeof(cl_uint));
+            reg_.zbits = make_buffer(c, CL_MEM_READ_WRITE, nd * sizeof(cl_uint));
+            reg_.zkey = make_buffer(c, CL_MEM_READ_WRITE, nc * sizeof(cl_uint));
+            reg_.winner = make_buffer(c, CL_MEM_READ_WRITE, nc * sizeof(cl_uint));
+            reg_.registered_mm = make_buffer(c, CL_MEM_READ_WRITE, nc * sizeof(float));
+            reg_.registered_depth = make_buffer(c, CL_MEM_READ_WRITE, nc * bytes_per_pixel(P::depth_layout::format));
+            const std::size_t depth_bytes = nd * bytes_per_pixel(P::depth_layout::format);
+            for (Slot& s : slots_) {
+                if (s.depth.bytes != depth_bytes) {
+                    s.depth.release();
+                    s.depth.create(c, upload_.get(), depth_bytes, true);
+                }
+                if (P::depth_mixture && s.registered_mm.bytes == 0) {
+                    s.registered_mm.create(c, download_.get(), nc * sizeof(float), false);
+                    s.registered_mask.create(c, download_.get(), nc, false);
+                    s.registered_margin.create(c, download_.get(), nc * sizeof(float), false);
+                }
+            }
+            reg_.owner = &reg;
+        }
+
+    public:
+        /// Waits for the oldest frame in flight and copies its result into out
+        /// (planes allocated as Segmenter allocates them).
+        void receive(Result& out)
+        {
+            if (in_flight() == 0) throw std::logic_error("rgbdgmm: OpenCLBackend: receive() with no frame in flight");
+            Slot& s = slots_[tail_ % slots_.size()];
+            cl_event e = s.ev_download.get();
+            opencl::check(clWaitForEvents(1, &e), "clWaitForEvents");
+            auto copy = [](const opencl::detail::Staged& from, auto& plane) {
+                if (from.bytes) std::memcpy(plane.data.data(), from.host, from.bytes);
+            };
+            if constexpr (P::has_colour) {
+                copy(s.colour_mask, out.colour_mask);
+                copy(s.colour_margin, out.colour_margin);
+                copy(s.colour_chroma, out.colour_chroma);
+                copy(s.colour_hue, out.colour_hue);
+            }
+            if constexpr (P::depth_mixture) {
+                copy(s.depth_mask, out.depth_mask);
+                copy(s.depth_margin, out.depth_margin);
+            }
+            if (s.registered) {
+                copy(s.registered_mm, out.registered_depth_mm);
+                copy(s.registered_mask, out.registered_depth_mask);
+                copy(s.registered_margin, out.registered_depth_margin);
+            }
+            if constexpr (P::fuses)
+                copy(s.fused_mask, out.fused_mask);
+            else
+                out.fused_mask.data = P::has_colour ? out.colour_mask.data : out.depth_mask.data;
+            s.busy = false;
+            s.ev_up_colour.reset();
+            s.ev_up_depth.reset();
+            s.ev_compute.reset();
+            s.ev_download.reset();
+            ++tail_;
+        }
+
+        int in_flight() const { return static_cast<int>(head_ - tail_); }
+        bool full() const { return in_flight() == static_cast<int>(slots_.size()); }
+        int pipeline_depth() const { return static_cast<int>(slots_.size()); }
+
+        /// The model after every frame submitted so far (waits for them to be
+        /// computed, not received).
+        const State& state() const
+        {
+            opencl::check(clFinish(compute_.get()), "clFinish");
+            State& s = host_state_;
+            colour_.read(compute_.get(), s.colour);
+            depth_.read(compute_.get(), s.depth);
+            opencl::detail::read_buffer(compute_.get(), fusion_counter_, s.fusion_counter);
+            opencl::detail::read_buffer(compute_.get(), fusion_output_, s.fusion_output);
+            return s;
+        }
+        /// Replaces the model; later frames continue from it.
+        void set_state(const State& s)
+        {
+            opencl::check(clFinish(compute_.get()), "clFinish");
+            colour_.write(compute_.get(), s.colour);
+            depth_.write(compute_.get(), s.depth);
+            opencl::detail::write_buffer(compute_.get(), fusion_counter_, s.fusion_counter);
+            opencl::detail::write_buffer(compute_.get(), fusion_output_, s.fusion_output);
+        }
+        /// Empties the model (ordered after the frames already submitted).
+        void clear()
+        {
+            for (cl_mem m : {colour_.weight.get(), colour_.variance.get(), colour_.mean.get(), colour_.modes.get(),
+                             depth_.weight.get(), depth_.variance.get(), depth_.mean.get(), depth_.modes.get(),
+                             fusion_counter_.get(), fusion_output_.get(), fusion_counts_.get()}) {
+                std::size_t bytes = 0;
+                opencl::check(clGetMemObjectInfo(m, CL_MEM_SIZE, sizeof bytes, &bytes, nullptr), "clGetMemObjectInfo");
+                const cl_uchar zero = 0;
+                opencl::check(clEnqueueFillBuffer(compute_.get(), m, &zero, 1, 0, bytes, 0, nullptr, nullptr),
+                              "clEnqueueFillBuffer");
+            }
+        }
+
+        /// False only on a device accepted with require_bit_exact = false
+        /// that lacks what bit-exact results need.
+        bool bit_exact() const { return ctx_->info().bit_exact; }
+        const opencl::DeviceInfo& device() const { return ctx_->info(); }
+        const std::shared_ptr<opencl::Context>& context() const { return ctx_; }
+        /// The program's build options (the policy's -D defines and the rounding option).
+        const std::string& build_options() const { return build_options_; }
+
+    private:
+        static std::size_t round_up(std::size_t n, std::size_t m) { return (n + m - 1) / m * m; }
+
+        static std::string source()
+        {
+            std::string s = opencl::embedded::kernel_headers;
+            if constexpr (P::fuses) {
+                static_assert(std::is_same_v<decltype(P::fusion::kernel_source()), std::string>,
+                              "rgbdgmm::OpenCLBackend: the fusion rule needs `static std::string kernel_source()` "
+                              "defining RGBDGMM_FUSE(in, state) (see policy.hpp)");
+                s += "\n/* ---- fusion rule " + std::string(P::fusion::name) + " ---- */\n";
+                s += P::fusion::kernel_source();
+                s += "\n";
+            }
+            s += opencl::embedded::kernel_wrappers;
+            return s;
+        }
+
+        void build()
+        {
+            const int depth_layout = std::is_same_v<typename P::depth_layout, Depth16>         ? 1
+                                     : std::is_same_v<typename P::depth_layout, DepthMetres32> ? 2
+                                                                                               : 0;
+            build_options_ = "-DRGBDGMM_MODES=" + std::to_string(P::modes) +
+                             " -DRGBDGMM_COLOUR_CHANNELS=" + std::to_string(P::has_colour ? P::colour_channels : 3) +
+                             " -DRGBDGMM_AUGMENTED=" + std::to_string(P::augmented ? 1 : 0) +
+                             " -DRGBDGMM_DEPTH_LAYOUT=" + std::to_string(depth_layout) +
+                             " -DRGBDGMM_FUSES=" + std::to_string(P::fuses ? 1 : 0);
+            cl_device_fp_config fp = 0;
+            opencl::check(clGetDeviceInfo(ctx_->device(), CL_DEVICE_SINGLE_FP_CONFIG, sizeof fp, &fp, nullptr),
+                          "clGetDeviceInfo");
+            if (fp & CL_FP_CORRECTLY_ROUNDED_DIVIDE_SQRT) build_options_ += " -cl-fp32-correctly-rounded-divide-sqrt";
+            cl_program program = ctx_->program(source(), build_options_);
+            auto kernel = [&](const char* name) {
+                cl_int st = CL_SUCCESS;
+                opencl::detail::Kernel k(clCreateKernel(program, name, &st));
+                opencl::check(st, name);
+                return k;
+            };
+            if constexpr (P::has_colour) colour_kernel_ = kernel("rgbdgmm_colour_stage");
+            if constexpr (P::depth_mixture) depth_kernel_ = kernel("rgbdgmm_depth_stage");
+            if constexpr (P::fuses) {
+                fuse_kernel_ = kernel("rgbdgmm_fuse_stage");
+                fuse_registered_kernel_ = kernel("rgbdgmm_fuse_registered_stage");
+                count_kernel_ = kernel("rgbdgmm_fusion_count_stage");
+            }
+            if constexpr (P::has_depth) {
+                scatter_kernel_ = kernel("rgbdgmm_reg_scatter_stage");
+                claim_kernel_ = kernel("rgbdgmm_reg_claim_stage");
+                resolve_kernel_ = kernel("rgbdgmm_reg_resolve_stage");
+                resolve_depth_kernel_ = kernel("rgbdgmm_reg_resolve_depth_stage");
+            }
+        }
+
+        void allocate()
+        {
+            using opencl::detail::make_buffer;
+            cl_context c = ctx_->get();
+            auto queue = [&] {
+                cl_int st = CL_SUCCESS;
+                opencl::detail::Queue q(clCreateCommandQueue(c, ctx_->device(), 0, &st));
+                opencl::check(st, "clCreateCommandQueue");
+                return q;
+            };
+            upload_ = queue();
+            compute_ = queue();
+            download_ = queue();
+            host_state_ = State::for_policy<P>(width_, height_, depth_width_, depth_height_);
+            auto mixture = [&](MixtureBuffers& b, const MixtureState& m) {
+                b.weight = make_buffer(c, CL_MEM_READ_WRITE, m.weight.size() * sizeof(float));
+                b.variance = make_buffer(c, CL_MEM_READ_WRITE, m.variance.size() * sizeof(float));
+                b.mean = make_buffer(c, CL_MEM_READ_WRITE, m.mean.size() * sizeof(float));
+                b.modes = make_buffer(c, CL_MEM_READ_WRITE, m.modes_used.size());
+            };
+            mixture(colour_, host_state_.colour);
+            mixture(depth_, host_state_.depth);
+            fusion_counter_ = make_buffer(c, CL_MEM_READ_WRITE, host_state_.fusion_counter.size());
+            fusion_output_ = make_buffer(c, CL_MEM_READ_WRITE, host_state_.fusion_output.size());
+            dummy_ = make_buffer(c, CL_MEM_READ_ONLY, 4);
+            fusion_counts_ = make_buffer(c, CL_MEM_READ_WRITE, 2 * sizeof(cl_uint));
+            // About 256 pixels per counting work-item, in whole groups of 64.
+            count_global_ = round_up((static_cast<std::size_t>(plane_) + 255) / 256, 64);
+            clear();
+            const std::size_t n = static_cast<std::size_t>(plane_);
+            const std::size_t nd = static_cast<std::size_t>(depth_plane_);
+            slots_.resize(static_cast<std::size_t>(options_.pipeline_depth));
+            for (Slot& s : slots_) {
+                if (P::has_colour) s.colour.create(c, upload_.get(), n * 3, true);
+                if constexpr (P::has_depth) s.depth.create(c, upload_.get(), nd * bytes_per_pixel(P::depth_layout::format), true);
+                if (P::has_colour) {
+                    s.colour_mask.create(c, download_.get(), n, false);
+                    s.colour_margin.create(c, download_.get(), n * sizeof(float), false);
+                    s.colour_chroma.create(c, download_.get(), n * sizeof(float), false);
+                    s.colour_hue.create(c, download_.get(), n * sizeof(float), false);
+                }
+                if (P::depth_mixture) {
+                    s.depth_mask.create(c, download_.get(), nd, false);
+                    s.depth_margin.create(c, download_.get(), nd * sizeof(float), false);
+                }
+                if (P::fuses) s.fused_mask.create(c, download_.get(), n, false);
+            }
+            opencl::check(clFinish(compute_.get()), "clFinish");
+        }
+
+        /// Copies a frame row by row into packed staging (stride = width).
+        static void pack(const ImageView& v, std::uint8_t* to, std::size_t bpp)
+        {
+            const std::size_t row = static_cast<std::size_t>(v.width) * bpp;
+            for (int y = 0; y < v.height; ++y) std::memcpy(to + row * static_cast<std::size_t>(y), v.row<std::uint8_t>(y), row);
+        }
+
+        int width_, height_, plane_;
+        int depth_width_, depth_height_, depth_plane_;  ///< the depth mixture's grid
+        Options options_;
+        std::shared_ptr<opencl::Context> ctx_;
+        std::string build_options_;
+        opencl::detail::Kernel colour_kernel_, depth_kernel_, fuse_kernel_;
+        opencl::detail::Kernel fuse_registered_kernel_, count_kernel_, scatter_kernel_, claim_kernel_, resolve_kernel_,
+            resolve_depth_kernel_;
+        RegBuffers reg_;
+        opencl::detail::Queue upload_, compute_, download_;
+        MixtureBuffers colour_, depth_;
+        opencl::detail::Mem fusion_counter_, fusion_output_, dummy_;
+        opencl::detail::Mem fusion_counts_;  ///< the frame context's two counts (rgbdgmm_fusion_count_stage)
+        std::size_t count_global_ = 64;
+        std::vector<Slot> slots_;
+        std::uint64_t head_ = 0;
+        std::uint64_t tail_ = 0;
+        mutable State host_state_;
+    };
+};
+
+namespace opencl {
+
+/// The overlapped front end: Segmenter's submit() / receive() on this
+/// backend (segmenter.hpp). Results come back in submission order, each equal
+/// to what apply() on any backend gives for that frame; at most
+/// pipeline_depth frames are in flight.
+template <class P>
+using PipelinedSegmenter = Segmenter<P, OpenCLBackend>;
+
+}  // namespace opencl
+}  // namespace rgbdgmm
+
