@@ -621,4 +621,3 @@ using PipelinedSegmenter = Segmenter<P, OpenCLBackend>;
 
 }  // namespace opencl
 }  // namespace rgbdgmm
-
