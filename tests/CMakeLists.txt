@@ -81,11 +81,11 @@ if(TARGET rgbdgmm::opencv)
 endif()
 # Integers in cv::FileStorage files: the tool's --params reader is compiled in.
 if(TARGET rgbdgmm::opencv)
-    rgbdgmm_add_test(robustness_yaml test_robustness_yaml.cpp ${PROJECT_SOURCE_DIR}/examples/rgbdgmm/params_file.cpp
+    rgbdgmm_add_test(robustness_yaml test_robustness_yaml.cpp ${PROJECT_SOURCE_DIR}/tools/rgbdgmm/params_file.cpp
         LIBS opencv)
-    target_include_directories(test_robustness_yaml PRIVATE ${PROJECT_SOURCE_DIR}/examples/rgbdgmm)
-    rgbdgmm_add_test(fuzz_yaml test_fuzz_yaml.cpp ${PROJECT_SOURCE_DIR}/examples/rgbdgmm/params_file.cpp LIBS opencv)
-    target_include_directories(test_fuzz_yaml PRIVATE ${PROJECT_SOURCE_DIR}/examples/rgbdgmm)
+    target_include_directories(test_robustness_yaml PRIVATE ${PROJECT_SOURCE_DIR}/tools/rgbdgmm)
+    rgbdgmm_add_test(fuzz_yaml test_fuzz_yaml.cpp ${PROJECT_SOURCE_DIR}/tools/rgbdgmm/params_file.cpp LIBS opencv)
+    target_include_directories(test_fuzz_yaml PRIVATE ${PROJECT_SOURCE_DIR}/tools/rgbdgmm)
     target_compile_definitions(test_fuzz_yaml PRIVATE RGBDGMM_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus")
     set_tests_properties(fuzz_yaml PROPERTIES TIMEOUT 120)
     # The dataset readers on damaged tiny sequences the test writes itself (no
@@ -174,9 +174,9 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_
     set_tests_properties(backends_canary_fp_contract_fast PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
-# The rgbdgmm tool end to end (examples/rgbdgmm, added after tests/, so the
+# The rgbdgmm tool end to end (tools/rgbdgmm, added after tests/, so the
 # target is named here by its generator expression only).
-if(RGBDGMM_BUILD_EXAMPLES AND TARGET rgbdgmm::opencv)
+if(RGBDGMM_BUILD_TOOLS AND TARGET rgbdgmm::opencv)
     rgbdgmm_add_test(tool test_tool.cpp LIBS opencv)
     target_compile_definitions(test_tool PRIVATE RGBDGMM_TOOL="$<TARGET_FILE:rgbdgmm>")
     add_dependencies(test_tool rgbdgmm)
