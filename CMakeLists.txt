@@ -77,8 +77,13 @@ if(OpenCL_FOUND)
 endif()
 
 if(OpenCV_FOUND)
-    # The cv::Mat adapter, calibration YAML and dataset readers/writers.
+    # The cv::Mat adapter, calibration YAML and dataset readers/writers: the
+    # headers that include OpenCV live in opencv/include, which only this
+    # target serves, so the core stays usable without OpenCV.
     add_library(rgbdgmm_opencv INTERFACE)
+    target_include_directories(rgbdgmm_opencv INTERFACE
+        $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/opencv/include>
+        $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
     target_link_libraries(rgbdgmm_opencv INTERFACE rgbdgmm_core ${OpenCV_LIBS})
     target_include_directories(rgbdgmm_opencv INTERFACE ${OpenCV_INCLUDE_DIRS})
     list(APPEND RGBDGMM_EXPORTED rgbdgmm_opencv)
@@ -94,6 +99,9 @@ if(RGBDGMM_INSTALL)
     install(DIRECTORY include/ backends/scalar/include/ backends/threaded/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
     if(TARGET rgbdgmm_opencl)
         install(DIRECTORY backends/opencl/include/ ${RGBDGMM_GENERATED_INCLUDE}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+    endif()
+    if(TARGET rgbdgmm_opencv)
+        install(DIRECTORY opencv/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
     endif()
     install(TARGETS ${RGBDGMM_EXPORTED} EXPORT rgbdgmmTargets)
     set(config_dir ${CMAKE_INSTALL_LIBDIR}/cmake/rgbdgmm)

@@ -34,7 +34,7 @@
 // length). Every message names the file and the field.
 #pragma once
 
-#include "../calibration.hpp"
+#include <rgbdgmm/calibration.hpp>
 
 #include <opencv2/core.hpp>
 

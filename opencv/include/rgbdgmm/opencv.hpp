@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "frame.hpp"
+#include <rgbdgmm/frame.hpp>
 
 namespace rgbdgmm {
 
