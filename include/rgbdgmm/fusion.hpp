@@ -16,7 +16,7 @@
 //   ChromaFusion  ("chroma") kernel/fusion_chroma.h: depth vetoes only what a
 //                            change of light explains, so objects that depth
 //                            cannot resolve still show; the tool's default
-//                            (README, "Fusion policies").
+//                            (README, "Accuracy on the built-in scenes").
 #pragma once
 
 #include <string>
