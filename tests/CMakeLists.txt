@@ -45,8 +45,14 @@ endif()
 
 # An outside project using an installed copy through find_package(rgbdgmm).
 if(RGBDGMM_INSTALL)
+    # With OpenCV it also uses rgbdgmm::opencv, whose headers only its install rule copies.
+    set(consumer_opencv OFF)
+    if(TARGET rgbdgmm::opencv)
+        set(consumer_opencv ON)
+    endif()
     add_test(NAME installed_consumer COMMAND ${CMAKE_COMMAND}
         -DRGBDGMM_BUILD=${PROJECT_BINARY_DIR} -DCONSUMER_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+        -DCONSUMER_OPENCV=${consumer_opencv}
         -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 endif()
 rgbdgmm_add_test(synth test_synth.cpp)
