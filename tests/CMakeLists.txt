@@ -45,8 +45,14 @@ endif()
 
 # An outside project using an installed copy through find_package(rgbdgmm).
 if(RGBDGMM_INSTALL)
+    # With OpenCV it also uses rgbdgmm::opencv, whose headers only its install rule copies.
+    set(consumer_opencv OFF)
+    if(TARGET rgbdgmm::opencv)
+        set(consumer_opencv ON)
+    endif()
     add_test(NAME installed_consumer COMMAND ${CMAKE_COMMAND}
         -DRGBDGMM_BUILD=${PROJECT_BINARY_DIR} -DCONSUMER_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+        -DCONSUMER_OPENCV=${consumer_opencv}
         -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 endif()
 rgbdgmm_add_test(synth test_synth.cpp)
@@ -81,11 +87,11 @@ if(TARGET rgbdgmm::opencv)
 endif()
 # Integers in cv::FileStorage files: the tool's --params reader is compiled in.
 if(TARGET rgbdgmm::opencv)
-    rgbdgmm_add_test(robustness_yaml test_robustness_yaml.cpp ${PROJECT_SOURCE_DIR}/examples/rgbdgmm/params_file.cpp
+    rgbdgmm_add_test(robustness_yaml test_robustness_yaml.cpp ${PROJECT_SOURCE_DIR}/tools/rgbdgmm/params_file.cpp
         LIBS opencv)
-    target_include_directories(test_robustness_yaml PRIVATE ${PROJECT_SOURCE_DIR}/examples/rgbdgmm)
-    rgbdgmm_add_test(fuzz_yaml test_fuzz_yaml.cpp ${PROJECT_SOURCE_DIR}/examples/rgbdgmm/params_file.cpp LIBS opencv)
-    target_include_directories(test_fuzz_yaml PRIVATE ${PROJECT_SOURCE_DIR}/examples/rgbdgmm)
+    target_include_directories(test_robustness_yaml PRIVATE ${PROJECT_SOURCE_DIR}/tools/rgbdgmm)
+    rgbdgmm_add_test(fuzz_yaml test_fuzz_yaml.cpp ${PROJECT_SOURCE_DIR}/tools/rgbdgmm/params_file.cpp LIBS opencv)
+    target_include_directories(test_fuzz_yaml PRIVATE ${PROJECT_SOURCE_DIR}/tools/rgbdgmm)
     target_compile_definitions(test_fuzz_yaml PRIVATE RGBDGMM_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus")
     set_tests_properties(fuzz_yaml PROPERTIES TIMEOUT 120)
     # The dataset readers on damaged tiny sequences the test writes itself (no
@@ -174,9 +180,9 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_
     set_tests_properties(backends_canary_fp_contract_fast PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
-# The rgbdgmm tool end to end (examples/rgbdgmm, added after tests/, so the
+# The rgbdgmm tool end to end (tools/rgbdgmm, added after tests/, so the
 # target is named here by its generator expression only).
-if(RGBDGMM_BUILD_EXAMPLES AND TARGET rgbdgmm::opencv)
+if(RGBDGMM_BUILD_TOOLS AND TARGET rgbdgmm::opencv)
     rgbdgmm_add_test(tool test_tool.cpp LIBS opencv)
     target_compile_definitions(test_tool PRIVATE RGBDGMM_TOOL="$<TARGET_FILE:rgbdgmm>")
     add_dependencies(test_tool rgbdgmm)
