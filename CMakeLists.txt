@@ -26,25 +26,20 @@ target_compile_features(rgbdgmm_core INTERFACE cxx_std_17)
 target_compile_options(rgbdgmm_core INTERFACE $<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang,AppleClang>:-ffp-contract=off>)
 target_link_libraries(rgbdgmm_core INTERFACE Eigen3::Eigen)
 
-add_library(rgbdgmm_scalar INTERFACE)
-target_include_directories(rgbdgmm_scalar INTERFACE
-    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/backends/scalar/include>
-    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(rgbdgmm_scalar INTERFACE rgbdgmm_core)
+set(RGBDGMM_EXPORTED rgbdgmm_core)
+
+# Backends: each is its folder under backends/ plus one rgbdgmm_backend() line
+# (cmake/backends.cmake); the first registered is the reference.
+include(cmake/backends.cmake)
+rgbdgmm_backend(scalar TAG ScalarBackend)
 
 add_library(rgbdgmm_rgbdgmm INTERFACE)
 target_link_libraries(rgbdgmm_rgbdgmm INTERFACE rgbdgmm_core rgbdgmm_scalar)
-
-set(RGBDGMM_EXPORTED rgbdgmm_core rgbdgmm_scalar rgbdgmm_rgbdgmm)
+list(APPEND RGBDGMM_EXPORTED rgbdgmm_rgbdgmm)
 
 # Worker threads running the scalar row functions on row bands (backends/threaded).
 find_package(Threads REQUIRED)
-add_library(rgbdgmm_threaded INTERFACE)
-target_include_directories(rgbdgmm_threaded INTERFACE
-    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/backends/threaded/include>
-    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(rgbdgmm_threaded INTERFACE rgbdgmm_scalar Threads::Threads)
-list(APPEND RGBDGMM_EXPORTED rgbdgmm_threaded)
+rgbdgmm_backend(threaded TAG ThreadedBackend LINK rgbdgmm_scalar Threads::Threads)
 
 # OpenCL device backend (backends/opencl). The kernel sources are embedded
 # into generated headers, so a program using it needs no kernel files.
@@ -66,14 +61,10 @@ if(OpenCL_FOUND)
         ${RGBDGMM_KERNEL_DIR}/pixel.h ${RGBDGMM_KERNEL_DIR}/atomic.h ${RGBDGMM_KERNEL_DIR}/registration.h)
     rgbdgmm_embed_kernels(OUTPUT ${RGBDGMM_GENERATED_INCLUDE}/rgbdgmm/backends/opencl_kernel_wrappers.hpp
         NAME kernel_wrappers FILES ${CMAKE_CURRENT_SOURCE_DIR}/backends/opencl/kernels/rgbdgmm.cl)
-    add_library(rgbdgmm_opencl INTERFACE)
-    target_include_directories(rgbdgmm_opencl INTERFACE
-        $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/backends/opencl/include>
-        $<BUILD_INTERFACE:${RGBDGMM_GENERATED_INCLUDE}>
-        $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-    target_link_libraries(rgbdgmm_opencl INTERFACE rgbdgmm_core OpenCL::OpenCL)
-    list(APPEND RGBDGMM_EXPORTED rgbdgmm_opencl)
+    rgbdgmm_backend(opencl TAG OpenCLBackend LINK rgbdgmm_core OpenCL::OpenCL)
+    target_include_directories(rgbdgmm_opencl INTERFACE $<BUILD_INTERFACE:${RGBDGMM_GENERATED_INCLUDE}>)
 endif()
+rgbdgmm_backend_list()
 
 if(OpenCV_FOUND)
     # The cv::Mat adapter, calibration YAML and dataset readers/writers.

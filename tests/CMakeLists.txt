@@ -75,6 +75,15 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
         -DFLAGS=-ffast-math "-DEXPECTED=rgbdgmm: this translation unit is compiled with -ffast-math"
         -P ${CMAKE_CURRENT_SOURCE_DIR}/compile/expect_error.cmake)
 endif()
+# A backend breaking the engine contract (rgbdgmm/engine_contract.hpp) stops
+# the build with the message naming what is missing.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    add_test(NAME engine_contract_refused COMMAND ${CMAKE_COMMAND}
+        -DCOMPILER=${CMAKE_CXX_COMPILER} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/compile/engine_without_clear.cpp
+        "-DINCLUDES=${PROJECT_SOURCE_DIR}/include;${EIGEN3_INCLUDE_DIR}" -DFLAGS=
+        "-DEXPECTED=Engine<P> has no clear(); expected `void clear()`"
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/compile/expect_error.cmake)
+endif()
 rgbdgmm_add_test(registration test_registration.cpp)
 if(TARGET rgbdgmm::opencv)
     rgbdgmm_add_test(calibration_yaml test_calibration_yaml.cpp LIBS opencv)

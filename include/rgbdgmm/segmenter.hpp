@@ -14,27 +14,8 @@
 // registration.hpp's header weighs the two. Registration runs on the host
 // (the scalar reference passes) unless the backend's engine runs it itself.
 //
-// Engine contract for registration (both members optional, detected below):
-//   void process_registered(const FrameInputs& in, const FrameParams& fp,
-//                           const Registration& reg, Result& out);
-//     foreground order, the whole frame: colour mixture (colour grid), depth
-//     mixture (depth grid, in.depth as given), the passes of
-//     kernel/registration.h (scatter, claim, resolve with reg's crack fill;
-//     arranged as the backend likes, to the same bits) into
-//     out.registered_depth_mm / _mask / _margin, then fusion reading those
-//     planes. Every plane of out, and the state, must equal what mixtures()
-//     + Registration::run + fuse() give.
-//   void process_raw_registered(const FrameInputs& in, const FrameParams& fp,
-//                               const Registration& reg, Result& out);
-//     raw-depth order: in.depth is in the depth grid; the engine registers it
-//     (scatter + resolve_depth), turns the registered millimetres into the
-//     policy's depth layout exactly as register_raw_depth() below does (whole
-//     mm for Depth16, mm * 0.001f for DepthMetres32), and runs process() on
-//     the colour grid with that depth frame.
-// The Segmenter passes the same Registration object (never an identity one)
-// on every call, so an engine may keep what it derives from it (the lookup
-// table on a device, scratch buffers). Without the member the host runs the
-// scalar reference between the engine's own calls.
+// What a backend provides (name, Options, Engine<P> and its optional
+// members, registration included) is engine_contract.hpp; Segmenter checks it.
 //
 // Any error - a frame of the wrong size or type, a null or empty frame, an
 // impossible stride, a bad parameter or state - throws std::invalid_argument
@@ -52,6 +33,7 @@
 
 #include "calibration.hpp"
 #include "depth.hpp"
+#include "engine_contract.hpp"
 #include "frame.hpp"
 #include "kernel/mixture.h"
 #include "kernel/pixel.h"
@@ -67,48 +49,12 @@ enum class RegistrationOrder {
     raw_depth,   ///< register the raw depth and model it in the colour grid
 };
 
-namespace detail {
-/// Engines that run the mixtures and the fusion as two calls, so that the
-/// depth foreground can be registered in between.
-template <class E, class = void>
-struct has_pipeline : std::false_type {};
-template <class E>
-struct has_pipeline<E, std::void_t<decltype(std::declval<E&>().submit(std::declval<const FrameInputs&>(),
-                                                                       std::declval<const FrameParams&>())),
-                                   decltype(std::declval<E&>().receive(std::declval<Result&>())),
-                                   decltype(std::declval<const E&>().in_flight())>> : std::true_type {};
-
-template <class E, class = void>
-struct has_split_stages : std::false_type {};
-template <class E>
-struct has_split_stages<E, std::void_t<decltype(std::declval<E&>().fuse(std::declval<const FrameInputs&>(),
-                                                                         std::declval<Result&>()))>>
-    : std::true_type {};
-
-/// Engines that run the foreground-order registration themselves.
-template <class E, class = void>
-struct has_registered_foreground : std::false_type {};
-template <class E>
-struct has_registered_foreground<
-    E, std::void_t<decltype(std::declval<E&>().process_registered(
-           std::declval<const FrameInputs&>(), std::declval<const FrameParams&>(), std::declval<const Registration&>(),
-           std::declval<Result&>()))>> : std::true_type {};
-
-/// Engines that register raw depth themselves (raw-depth order).
-template <class E, class = void>
-struct has_registered_raw : std::false_type {};
-template <class E>
-struct has_registered_raw<
-    E, std::void_t<decltype(std::declval<E&>().process_raw_registered(
-           std::declval<const FrameInputs&>(), std::declval<const FrameParams&>(), std::declval<const Registration&>(),
-           std::declval<Result&>()))>> : std::true_type {};
-}  // namespace detail
-
 template <class P, class Backend>
 class Segmenter {
 public:
     using policy = P;
     using backend = Backend;
+    static_assert(check_engine_contract<P, Backend>(), "rgbdgmm::Segmenter: the backend breaks the engine contract");
 
     /// A model for colour and depth frames of width x height (depth already
     /// registered to the colour camera, or the same camera).
