@@ -2,23 +2,22 @@ add_executable(rgbdgmm_minimal minimal.cpp)
 target_link_libraries(rgbdgmm_minimal PRIVATE rgbdgmm::rgbdgmm)
 
 # The rgbdgmm command-line tool (demo, segment, evaluate). Needs OpenCV for
-# image and video I/O; each backend built in gets its own dispatch file.
+# image and video I/O; each backend built (RGBDGMM_BACKENDS) gets its own
+# translation unit, generated from dispatch_backend.cpp.in.
 if(TARGET rgbdgmm::opencv)
     add_executable(rgbdgmm
         rgbdgmm/main.cpp rgbdgmm/help.cpp rgbdgmm/cli.cpp rgbdgmm/common.cpp rgbdgmm/params_file.cpp
-        rgbdgmm/pictures.cpp rgbdgmm/dispatch.cpp rgbdgmm/dispatch_scalar.cpp
+        rgbdgmm/pictures.cpp rgbdgmm/dispatch.cpp
         rgbdgmm/segment.cpp rgbdgmm/evaluate.cpp rgbdgmm/demo.cpp)
-    target_link_libraries(rgbdgmm PRIVATE rgbdgmm::rgbdgmm rgbdgmm::opencv)
-    if(TARGET rgbdgmm::threaded)
-        target_sources(rgbdgmm PRIVATE rgbdgmm/dispatch_threaded.cpp)
-        target_link_libraries(rgbdgmm PRIVATE rgbdgmm::threaded)
-        target_compile_definitions(rgbdgmm PRIVATE RGBDGMM_TOOL_HAVE_THREADED=1)
-    endif()
-    if(TARGET rgbdgmm::opencl)
-        target_sources(rgbdgmm PRIVATE rgbdgmm/dispatch_opencl.cpp)
-        target_link_libraries(rgbdgmm PRIVATE rgbdgmm::opencl)
-        target_compile_definitions(rgbdgmm PRIVATE RGBDGMM_TOOL_HAVE_OPENCL=1)
-    endif()
+    target_link_libraries(rgbdgmm PRIVATE rgbdgmm::backends rgbdgmm::opencv)
+    target_include_directories(rgbdgmm PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/rgbdgmm)
+    foreach(backend IN LISTS RGBDGMM_BACKENDS)
+        set(RGBDGMM_BACKEND_NAME ${backend})
+        get_property(RGBDGMM_BACKEND_TAG GLOBAL PROPERTY RGBDGMM_BACKEND_${backend}_TAG)
+        get_property(RGBDGMM_BACKEND_HEADER GLOBAL PROPERTY RGBDGMM_BACKEND_${backend}_HEADER)
+        configure_file(rgbdgmm/dispatch_backend.cpp.in dispatch_${backend}.cpp @ONLY)
+        target_sources(rgbdgmm PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/dispatch_${backend}.cpp)
+    endforeach()
     if(RGBDGMM_INSTALL)
         install(TARGETS rgbdgmm RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
     endif()

@@ -132,9 +132,9 @@ int run_demo(int argc, char** argv)
     // Backends: every one built in. One that cannot start here (no OpenCL
     // device, too many threads) is an error, reported at the end: the others
     // still run, but their agreement says nothing about the missing one.
-    std::vector<BackendKind> backends;
+    std::vector<std::string> backends;
     std::vector<std::string> failed;
-    for (BackendKind b : built_backends()) {
+    for (const std::string& b : built_backends()) {
         SegmenterSpec probe;
         probe.backend = b;
         probe.width = 16;
@@ -144,15 +144,15 @@ int run_demo(int argc, char** argv)
             make_segmenter(probe);
             backends.push_back(b);
         } catch (const std::exception& e) {
-            if (b == BackendKind::scalar) throw;
-            failed.push_back(std::string(to_string(b)) + " is built in but cannot start: " + e.what());
+            if (b == built_backends().front()) throw;  // the reference must run
+            failed.push_back(b + " is built in but cannot start: " + e.what());
             std::fprintf(stderr, "rgbdgmm: demo: backend %s\n", failed.back().c_str());
         }
     }
     if (!o.quiet) {
         std::printf("rgbdgmm demo: %zu scenes at %dx%d, M = %d, fusion %s; backends:", o.scenes.size(), o.width,
                     o.height, o.mixtures, default_fusion_name().c_str());
-        for (BackendKind b : backends) std::printf(" %s", to_string(b));
+        for (const std::string& b : backends) std::printf(" %s", b.c_str());
         std::printf("\n");
         std::fflush(stdout);
     }
@@ -182,7 +182,7 @@ int run_demo(int argc, char** argv)
         // segs[m][b]
         std::vector<std::vector<std::unique_ptr<AnySegmenter>>> segs(modality_count);
         for (int m = 0; m < modality_count; ++m)
-            for (BackendKind b : backends) {
+            for (const std::string& b : backends) {
                 SegmenterSpec spec;
                 spec.backend = b;
                 spec.modality = variants[static_cast<std::size_t>(m)].modality;
@@ -265,7 +265,7 @@ int run_demo(int argc, char** argv)
                 const bool state_same = segs[static_cast<std::size_t>(m)][b]->state() == segs[static_cast<std::size_t>(m)][0]->state();
                 if (bad > 0 || !state_same)
                     disagreements.push_back(scene_name + " " + variants[static_cast<std::size_t>(m)].title + ": " +
-                                            to_string(backends[b]) + " differs from " + to_string(backends[0]) + " on " +
+                                            backends[b] + " differs from " + backends[0] + " on " +
                                             std::to_string(bad) + " of " + std::to_string(n) + " frames' masks" +
                                             (state_same ? "" : ", and in the final model state"));
             }
@@ -354,8 +354,8 @@ int run_demo(int argc, char** argv)
     }
     js << "\n  ],\n  \"fps\": {";
     for (std::size_t b = 0; b < nb; ++b) {
-        js << (b ? "," : "") << "\n    " << json_string(to_string(backends[b])) << ": {";
-        md << "| " << pad(to_string(backends[b]), 8);
+        js << (b ? "," : "") << "\n    " << json_string(backends[b]) << ": {";
+        md << "| " << pad(backends[b], 8);
         for (int m = 0; m < modality_count; ++m) {
             const double sec = seconds[b][static_cast<std::size_t>(m)];
             const double fps = sec > 0.0 ? static_cast<double>(timed_frames[b][static_cast<std::size_t>(m)]) / sec : 0.0;

@@ -1,7 +1,10 @@
-// The run-time half of the dispatch: names, and the switch on the backend.
+// The run-time half of the dispatch: names, and the choice of the backend
+// from rgbdgmm::BuiltBackends.
 #include "dispatch.hpp"
 
 #include "fusion_rules.hpp"
+
+#include <rgbdgmm/backends/all.hpp>
 
 #include <stdexcept>
 
@@ -18,16 +21,6 @@ const char* to_string(Modality m)
     return "?";
 }
 
-const char* to_string(BackendKind b)
-{
-    switch (b) {
-    case BackendKind::scalar: return "scalar";
-    case BackendKind::threaded: return "threaded";
-    case BackendKind::opencl: return "opencl";
-    }
-    return "?";
-}
-
 Modality parse_modality(const std::string& s)
 {
     for (Modality m : {Modality::rgb, Modality::depth, Modality::fused, Modality::augmented})
@@ -35,29 +28,24 @@ Modality parse_modality(const std::string& s)
     throw std::invalid_argument("--modality '" + s + "': expected rgb, depth, fused or augmented");
 }
 
-std::vector<BackendKind> built_backends()
+std::vector<std::string> built_backends() { return rgbdgmm::backend_names<rgbdgmm::BuiltBackends>(); }
+
+std::vector<std::string> backends_taking_threads()
 {
-    std::vector<BackendKind> out{BackendKind::scalar};
-#ifdef RGBDGMM_TOOL_HAVE_THREADED
-    out.push_back(BackendKind::threaded);
-#endif
-#ifdef RGBDGMM_TOOL_HAVE_OPENCL
-    out.push_back(BackendKind::opencl);
-#endif
+    std::vector<std::string> out;
+    rgbdgmm::for_each_backend<rgbdgmm::BuiltBackends>([&](auto tag) {
+        using Backend = typename decltype(tag)::type;
+        if (rgbdgmm::has_thread_count<Backend>::value) out.push_back(Backend::name);
+    });
     return out;
 }
 
-BackendKind parse_backend(const std::string& s)
+std::string parse_backend(const std::string& s)
 {
-    std::string names;
-    for (BackendKind b : built_backends()) {
-        if (s == to_string(b)) return b;
-        names += (names.empty() ? "" : ", ") + std::string(to_string(b));
-    }
-    for (BackendKind b : {BackendKind::scalar, BackendKind::threaded, BackendKind::opencl})
-        if (s == to_string(b))
-            throw std::invalid_argument("--backend " + s + ": not built into this tool (built: " + names + ")");
-    throw std::invalid_argument("--backend '" + s + "': expected one of " + names);
+    if (!rgbdgmm::has_backend<rgbdgmm::BuiltBackends>(s))
+        throw std::invalid_argument("--backend '" + s + "': not built into this tool (built: " +
+                                    rgbdgmm::backend_names_text<rgbdgmm::BuiltBackends>() + ")");
+    return s;
 }
 
 bool needs_depth(Modality m) { return m != Modality::rgb; }
@@ -79,17 +67,9 @@ std::string default_fusion_name() { return default_fusion; }
 
 std::unique_ptr<AnySegmenter> make_segmenter(const SegmenterSpec& spec)
 {
-    switch (spec.backend) {
-    case BackendKind::scalar: return make_scalar(spec);
-#ifdef RGBDGMM_TOOL_HAVE_THREADED
-    case BackendKind::threaded: return make_threaded(spec);
-#endif
-#ifdef RGBDGMM_TOOL_HAVE_OPENCL
-    case BackendKind::opencl: return make_opencl(spec);
-#endif
-    default: break;
-    }
-    throw std::invalid_argument(std::string("backend ") + to_string(spec.backend) + " is not built into this tool");
+    return rgbdgmm::with_backend<rgbdgmm::BuiltBackends>(spec.backend, [&](auto tag) {
+        return make_on<typename decltype(tag)::type>(spec);
+    });
 }
 
 }  // namespace rgbdgmm_tool

@@ -2,12 +2,13 @@
 // mixtures, fusion rule, depth layout) -> one Segmenter<Policy, Backend>,
 // behind a small virtual interface so the commands need no templates.
 //
-// Instantiated: for each backend built in, mixtures 3 and 5, and the
-// modalities rgb (ColourBgr8 + NoDepth), depth (NoColour + Depth16), fused
-// (ColourBgr8 + Depth16 + each fusion rule) and augmented (AugmentedBgrd +
-// Depth16). The readers hand depth over as 16-bit millimetres, so Depth16 is
-// the only depth layout the tool instantiates. Each backend's instantiations
-// live in their own .cpp file (dispatch_<backend>.cpp) so they build in parallel.
+// Instantiated: for each backend built in (rgbdgmm::BuiltBackends), mixtures 3
+// and 5, and the modalities rgb (ColourBgr8 + NoDepth), depth (NoColour +
+// Depth16), fused (ColourBgr8 + Depth16 + each fusion rule) and augmented
+// (AugmentedBgrd + Depth16). The readers hand depth over as 16-bit
+// millimetres, so Depth16 is the only depth layout the tool instantiates.
+// Each backend's instantiations live in their own translation unit, which
+// CMake generates from dispatch_backend.cpp.in, so they build in parallel.
 #pragma once
 
 #include <rgbdgmm/calibration.hpp>
@@ -26,19 +27,20 @@
 namespace rgbdgmm_tool {
 
 enum class Modality { rgb, depth, fused, augmented };
-enum class BackendKind { scalar, threaded, opencl };
 
 const char* to_string(Modality m);
-const char* to_string(BackendKind b);
 /// Parses "rgb", "depth", "fused", "augmented"; throws std::invalid_argument.
 Modality parse_modality(const std::string& s);
-/// Parses a backend name; throws std::invalid_argument naming the ones built in.
-BackendKind parse_backend(const std::string& s);
+/// Checks a backend name (a backend tag's `name`); throws
+/// std::invalid_argument naming the ones built in.
+std::string parse_backend(const std::string& s);
 bool needs_depth(Modality m);
 bool needs_colour(Modality m);
 
-/// Backends this build carries, scalar first.
-std::vector<BackendKind> built_backends();
+/// Names of the backends this build carries, the reference (scalar) first.
+std::vector<std::string> built_backends();
+/// The backends whose Options have a thread count (SegmenterSpec::threads).
+std::vector<std::string> backends_taking_threads();
 /// Mixture counts the tool instantiates.
 std::vector<int> mixture_counts();
 /// Names of the fusion rules the tool offers (their policies' static `name`).
@@ -47,14 +49,14 @@ std::vector<std::string> fusion_names();
 std::string default_fusion_name();
 
 struct SegmenterSpec {
-    BackendKind backend = BackendKind::scalar;
+    std::string backend = "scalar";  ///< a name of built_backends()
     Modality modality = Modality::fused;
     int mixtures = 5;
     std::string fusion;  ///< empty = the default rule
     int width = 0;
     int height = 0;
     rgbdgmm::Params params;
-    int threads = 0;  ///< threaded backend: 0 = all hardware threads
+    int threads = 0;  ///< backends whose Options have `threads`: 0 = all hardware threads
     /// Depth from its own camera: registered into the colour frame (the
     /// foreground for fused, the raw depth for augmented). Unset = one grid.
     std::optional<rgbdgmm::Calibration> calibration;
@@ -76,13 +78,9 @@ public:
 /// a backend cannot start (e.g. no OpenCL device).
 std::unique_ptr<AnySegmenter> make_segmenter(const SegmenterSpec& spec);
 
-// One factory per backend, each in its own translation unit.
-std::unique_ptr<AnySegmenter> make_scalar(const SegmenterSpec& spec);
-#ifdef RGBDGMM_TOOL_HAVE_THREADED
-std::unique_ptr<AnySegmenter> make_threaded(const SegmenterSpec& spec);
-#endif
-#ifdef RGBDGMM_TOOL_HAVE_OPENCL
-std::unique_ptr<AnySegmenter> make_opencl(const SegmenterSpec& spec);
-#endif
+/// Every policy on one backend; instantiated once per backend, each in its
+/// own generated translation unit (dispatch_backend.cpp.in).
+template <class Backend>
+std::unique_ptr<AnySegmenter> make_on(const SegmenterSpec& spec);
 
 }  // namespace rgbdgmm_tool

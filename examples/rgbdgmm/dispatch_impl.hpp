@@ -1,10 +1,12 @@
-// Template half of the dispatch: included only by the dispatch_<backend>.cpp
-// files, each of which instantiates every policy for its one backend.
+// Template half of the dispatch: included only by the translation units CMake
+// generates from dispatch_backend.cpp.in, each instantiating make_on for its
+// one backend.
 #pragma once
 
 #include "dispatch.hpp"
 #include "fusion_rules.hpp"
 
+#include <rgbdgmm/backend_list.hpp>
 #include <rgbdgmm/opencv.hpp>
 #include <rgbdgmm/segmenter.hpp>
 
@@ -114,10 +116,21 @@ std::unique_ptr<AnySegmenter> make_modality(const SegmenterSpec& spec, const typ
     throw std::invalid_argument("unknown modality");
 }
 
-/// Every instantiation for one backend.
+/// The backend's options from the command line: --threads for a backend
+/// whose Options have a thread count, the defaults otherwise.
 template <class Backend>
-std::unique_ptr<AnySegmenter> make_for_backend(const SegmenterSpec& spec, const typename Backend::Options& options)
+typename Backend::Options options_for(const SegmenterSpec& spec)
 {
+    typename Backend::Options options{};
+    (void)spec;
+    if constexpr (rgbdgmm::has_thread_count<Backend>::value) options.threads = spec.threads;
+    return options;
+}
+
+template <class Backend>
+std::unique_ptr<AnySegmenter> make_on(const SegmenterSpec& spec)
+{
+    const typename Backend::Options options = options_for<Backend>(spec);
     switch (spec.mixtures) {
     case 3: return make_modality<3, Backend>(spec, options);
     case 5: return make_modality<5, Backend>(spec, options);

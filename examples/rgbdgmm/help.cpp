@@ -1,7 +1,29 @@
 // The tool's --help texts.
 #include "commands.hpp"
+#include "dispatch.hpp"
+
+#include <string>
+#include <vector>
 
 namespace rgbdgmm_tool {
+
+namespace {
+/// The backends built in, joined by `separator` ("scalar|threaded|opencl").
+std::string backend_names(const char* separator)
+{
+    std::string text;
+    for (const std::string& b : built_backends()) text += (text.empty() ? "" : separator) + b;
+    return text;
+}
+/// "the threaded backend": those whose Options take --threads.
+std::string threaded_backends_text()
+{
+    std::string names;
+    const std::vector<std::string> taking = backends_taking_threads();
+    for (const std::string& b : taking) names += (names.empty() ? "" : " / ") + b;
+    return taking.empty() ? "no backend built in" : "the " + names + " backend";
+}
+}  // namespace
 
 const char* main_help()
 {
@@ -21,7 +43,7 @@ const char* main_help()
 
 const char* demo_help()
 {
-    return "usage: rgbdgmm demo [--out DIR] [--width W] [--height H] [--frames N] [--scenes LIST]\n"
+    static const std::string text = "usage: rgbdgmm demo [--out DIR] [--width W] [--height H] [--frames N] [--scenes LIST]\n"
            "                    [--mixtures 3|5] [--mosaics K] [--threads N] [--video] [--quiet]\n"
            "\n"
            "Renders the built-in synthetic scenes (depth registered to colour) and segments each with\n"
@@ -30,6 +52,7 @@ const char* demo_help()
            "masks are byte-equal on every frame and their final states equal (exit 3 if not), and\n"
            "prints F1 per scene and modality and frames/s per backend. A backend built in that cannot\n"
            "start (e.g. no OpenCL device) is an error: the others run, then exit 1.\n"
+           "Backends built in: " + backend_names(", ") + ".\n"
            "\n"
            "  --out DIR        output folder (default rgbdgmm-demo)\n"
            "  --width/--height frame size (default 320x240)\n"
@@ -39,7 +62,7 @@ const char* demo_help()
            "                   out_of_range, shadows, bootstrapping\n"
            "  --mixtures 3|5   Gaussians per pixel (default 5)\n"
            "  --mosaics K      mosaics per scene (default 4), evenly spaced after the warm-up\n"
-           "  --threads N      threaded backend's threads (default: all)\n"
+           "  --threads N      threads of " + threaded_backends_text() + " (default: all)\n"
            "  --video          also an MJPG video of every frame's mosaic per scene\n"
            "  --quiet          print only the final tables\n"
            "\n"
@@ -47,11 +70,13 @@ const char* demo_help()
            "fps.<backend>.<modality>, backends_agree, disagreements, failed_backends), and per scene\n"
            "DIR/<scene>/f1.png, DIR/<scene>/mosaic%06d.png and DIR/<scene>/<modality>/metrics.{json,csv}.\n"
            "F1 counts frames from the scene's warm-up on (CDnet's temporal ROI) inside its ROI.\n";
+    return text.c_str();
 }
 
 const char* segment_help()
 {
-    return "usage: rgbdgmm segment --input PATH --out DIR [--backend scalar|threaded|opencl]\n"
+    static const std::string text =
+        "usage: rgbdgmm segment --input PATH --out DIR [--backend " + backend_names("|") + "]\n"
            "          [--modality rgb|depth|fused|augmented] [--mixtures 3|5] [--fusion NAME]\n"
            "          [--calibration FILE] [--params FILE] [--frames N] [--dump-state FILE]\n"
            "          [--mosaics EVERY] [--video FILE] [--threads N] [--no-write] [--quiet]\n"
@@ -60,7 +85,8 @@ const char* segment_help()
            "                   or a video file (colour only)\n"
            "  --out DIR        DIR/bin%06d.png: 0 background, 255 foreground (shadows count as\n"
            "                   background), numbered with the input's frame numbers\n"
-           "  --backend        scalar (default), or threaded / opencl when built in\n"
+           "  --backend        one of the backends built in: " + backend_names(", ") + " (default " +
+           built_backends().front() + ")\n"
            "  --modality       rgb, depth, fused (colour and depth mixtures fused; the default when the\n"
            "                   input has depth, rgb otherwise) or augmented (one 4-channel B,G,R,D mixture)\n"
            "  --mixtures 3|5   Gaussians per pixel (default 5)\n"
@@ -90,7 +116,7 @@ const char* segment_help()
            "                   is refused) and written after everything else\n"
            "  --mosaics EVERY  DIR/mosaics/mosaic%06d.png for every EVERY-th frame (default 0 = none)\n"
            "  --video FILE     an MJPG .avi of every frame's mosaic\n"
-           "  --threads N      threaded backend's threads (default: all)\n"
+           "  --threads N      threads of " + threaded_backends_text() + " (default: all)\n"
            "  --ground-truth R cdnet (labels 0/50/85/170/255), binary (> 127 = moving) or auto\n"
            "                   (default: cdnet when the first ground-truth frame has only those labels)\n"
            "  --no-write       read every frame first, write no masks (timing without disk)\n"
@@ -101,6 +127,7 @@ const char* segment_help()
            "segmentation only (no I/O).\n"
            "With ground truth also DIR/metrics.json, DIR/metrics.csv (see 'rgbdgmm help evaluate')\n"
            "and DIR/f1.png (per-frame F1; in fused mode of RGB, D and RGB&D).\n";
+    return text.c_str();
 }
 
 const char* evaluate_help()

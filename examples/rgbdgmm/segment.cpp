@@ -278,7 +278,7 @@ int run_segment(int argc, char** argv)
         eval::write_metrics(o.out, *tracks[0].ev, o.input.filename().string());
     }
     Timing t;
-    t.backend = to_string(o.spec.backend);
+    t.backend = o.spec.backend;
     t.modality = to_string(o.spec.modality);
     t.fusion = fused ? o.spec.fusion : "";
     t.mixtures = o.spec.mixtures;

@@ -57,7 +57,7 @@
 //
 // Stages are separate kernels (colour mixture, depth mixture, fusion).
 //
-// Registration (segmenter.hpp's engine contract: process_registered and
+// Registration (engine_contract.hpp: process_registered and
 // process_raw_registered, used by a calibrated Segmenter) runs on the device
 // too: the passes of kernel/registration.h as kernels of their own (scatter,
 // claim, resolve; rgbdgmm_reg_params by value, its layout being 19 four-byte
@@ -544,7 +544,7 @@ struct OpenCLBackend {
             receive(out);
         }
 
-        /// Foreground order (segmenter.hpp's engine contract): the mixtures,
+        /// Foreground order (engine_contract.hpp): the mixtures,
         /// the registration passes and fusion on the registered planes, all
         /// on the device; out.registered_* must be allocated (colour grid).
         void process_registered(const FrameInputs& in, const FrameParams& fp, const Registration& reg, Result& out)
@@ -555,7 +555,7 @@ struct OpenCLBackend {
             enqueue(in, fp, Mode::foreground, reg);
             receive(out);
         }
-        /// Raw-depth order (segmenter.hpp's engine contract): in.depth in the
+        /// Raw-depth order (engine_contract.hpp): in.depth in the
         /// depth grid is registered on the device, converted to the policy's
         /// depth layout there, and fed to every stage of process().
         void process_raw_registered(const FrameInputs& in, const FrameParams& fp, const Registration& reg, Result& out)

@@ -15,7 +15,7 @@
 // Bands are whole rows and a row's last, partial batch goes through a padded
 // copy (scalar::update_lanes), so no thread touches another band's pixels.
 //
-// Registration (segmenter.hpp's engine contract: process_registered and
+// Registration (engine_contract.hpp: process_registered and
 // process_raw_registered) runs the passes of kernel/registration.h on bands
 // too, each pass joined before the next:
 //   foreground order: [colour rows | depth rows | projection of depth rows]
@@ -192,7 +192,7 @@ struct ThreadedBackend {
             on_bands(height_, [&](int y0, int y1) { scalar::mixture_rows<P>(state_, in, fp, out, y0, y1); });
             fuse(in, out);
         }
-        /// Foreground order (segmenter.hpp's engine contract): mixtures, the
+        /// Foreground order (engine_contract.hpp): mixtures, the
         /// registration passes, fusion on the registered planes.
         void process_registered(const FrameInputs& in, const FrameParams& fp, const Registration& reg, Result& out)
         {
@@ -219,7 +219,7 @@ struct ThreadedBackend {
             on_bands(reg.colour_height(), [&](int y0, int y1) { resolve_rows(reg, out, y0, y1); });
             fuse(in, out);
         }
-        /// Raw-depth order (segmenter.hpp's engine contract): registers
+        /// Raw-depth order (engine_contract.hpp): registers
         /// in.depth into the colour grid, then every stage of process().
         void process_raw_registered(const FrameInputs& in, const FrameParams& fp, const Registration& reg, Result& out)
         {
