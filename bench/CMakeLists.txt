@@ -9,11 +9,8 @@ endif()
 
 add_executable(bench_backends bench_backends.cpp)
 target_include_directories(bench_backends PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(bench_backends PRIVATE rgbdgmm::rgbdgmm rgbdgmm::threaded benchmark::benchmark)
-if(TARGET rgbdgmm::opencl)
-    target_link_libraries(bench_backends PRIVATE rgbdgmm::opencl)
-    target_compile_definitions(bench_backends PRIVATE RGBDGMM_BENCH_OPENCL=1)
-endif()
+# Rows for every backend built (rgbdgmm::backends, cmake/backends.cmake).
+target_link_libraries(bench_backends PRIVATE rgbdgmm::rgbdgmm rgbdgmm::backends benchmark::benchmark)
 if(OpenCV_FOUND)
     target_link_libraries(bench_backends PRIVATE ${OpenCV_LIBS})
     target_include_directories(bench_backends PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -18,10 +18,7 @@
 #include <vector>
 
 #include "frame_ring.hpp"
-#include "rgbdgmm/backends/threaded.hpp"
-#ifdef RGBDGMM_BENCH_OPENCL
-#include "rgbdgmm/backends/opencl.hpp"
-#endif
+#include "rgbdgmm/backends/all.hpp"
 #ifdef RGBDGMM_BENCH_OPENCV
 #include <opencv2/core.hpp>
 #include <opencv2/video/background_segm.hpp>
@@ -154,19 +151,13 @@ void BM_HostRegistration(benchmark::State& st, bool foreground)
     st.SetItemsProcessed(st.iterations());
 }
 
-ThreadedBackend::Options threads(int n)
-{
-    ThreadedBackend::Options o;
-    o.threads = n;
-    return o;
-}
-
-#ifdef RGBDGMM_BENCH_OPENCL
-template <class P>
-void BM_OpenCLPipelined(benchmark::State& st)
+/// Frames in flight, for a backend with a pipeline (Segmenter::submit /
+/// receive): one submitted per iteration, results taken as the pipeline fills.
+template <class P, class Backend>
+void BM_Pipelined(benchmark::State& st)
 {
     const bench::FrameRing& f = frames();
-    opencl::PipelinedSegmenter<P> pipe(W, H);
+    Segmenter<P, Backend> pipe(W, H);
     auto submit = [&](int i) {
         if constexpr (P::has_colour && P::has_depth)
             pipe.submit(f.colour(i), f.depth(i));
@@ -187,7 +178,6 @@ void BM_OpenCLPipelined(benchmark::State& st)
     while (pipe.in_flight()) pipe.receive();
     st.SetItemsProcessed(st.iterations());
 }
-#endif
 
 #ifdef RGBDGMM_BENCH_OPENCV
 void BM_OpenCV_MOG2_colour(benchmark::State& st)
@@ -247,15 +237,34 @@ int main(int argc, char** argv)
     benchmark::RegisterBenchmark("host_registration/run", BM_HostRegistration, true)->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark("host_registration/register_depth", BM_HostRegistration, false)
         ->Unit(benchmark::kMillisecond);
-    register_all<ScalarBackend>("scalar", ScalarBackend::Options{});
-    register_all<ThreadedBackend>("threaded1", threads(1));
-    register_all<ThreadedBackend>("threaded2", threads(2));
-#ifdef RGBDGMM_BENCH_OPENCL
-    register_all<OpenCLBackend>("opencl_sync", OpenCLBackend::Options{});
-    benchmark::RegisterBenchmark("opencl_pipelined/colour", BM_OpenCLPipelined<Colour>)->UseRealTime()->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark("opencl_pipelined/depth", BM_OpenCLPipelined<Depth>)->UseRealTime()->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark("opencl_pipelined/fused", BM_OpenCLPipelined<Fused>)->UseRealTime()->Unit(benchmark::kMillisecond);
-#endif
+    // Every backend built: one and two threads where the backend takes a
+    // count; a backend with a pipeline also overlapped (its apply() rows are
+    // then <name>_sync).
+    for_each_backend<BuiltBackends>([](auto tag) {
+        using Backend = typename decltype(tag)::type;
+        const std::string name = Backend::name;
+        constexpr bool pipelined = detail::has_pipeline<typename Backend::template Engine<Colour>>::value;
+        if constexpr (has_thread_count<Backend>::value) {
+            for (int n : {1, 2}) {
+                typename Backend::Options options{};
+                options.threads = n;
+                register_all<Backend>(name + std::to_string(n), options);
+            }
+        } else {
+            register_all<Backend>(pipelined ? name + "_sync" : name, typename Backend::Options{});
+        }
+        if constexpr (pipelined) {
+            benchmark::RegisterBenchmark((name + "_pipelined/colour").c_str(), BM_Pipelined<Colour, Backend>)
+                ->UseRealTime()
+                ->Unit(benchmark::kMillisecond);
+            benchmark::RegisterBenchmark((name + "_pipelined/depth").c_str(), BM_Pipelined<Depth, Backend>)
+                ->UseRealTime()
+                ->Unit(benchmark::kMillisecond);
+            benchmark::RegisterBenchmark((name + "_pipelined/fused").c_str(), BM_Pipelined<Fused, Backend>)
+                ->UseRealTime()
+                ->Unit(benchmark::kMillisecond);
+        }
+    });
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
     benchmark::RunSpecifiedBenchmarks();

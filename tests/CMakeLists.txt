@@ -104,17 +104,11 @@ if(TARGET rgbdgmm::opencv)
     set_tests_properties(fuzz_sequence PROPERTIES TIMEOUT 60)
 endif()
 
-# Backend cross-checks (threaded, and OpenCL where the target exists): every
-# frame's state and masks against the scalar backend, byte for byte.
-if(TARGET rgbdgmm::opencl)
-    rgbdgmm_add_test(backends test_backends.cpp LIBS rgbdgmm::threaded rgbdgmm::opencl)
-    target_compile_definitions(test_backends PRIVATE RGBDGMM_TEST_OPENCL=1)
-    rgbdgmm_add_test(registration_backends test_registration_backends.cpp LIBS rgbdgmm::threaded rgbdgmm::opencl)
-    target_compile_definitions(test_registration_backends PRIVATE RGBDGMM_TEST_OPENCL=1)
-else()
-    rgbdgmm_add_test(backends test_backends.cpp LIBS rgbdgmm::threaded)
-    rgbdgmm_add_test(registration_backends test_registration_backends.cpp LIBS rgbdgmm::threaded)
-endif()
+# Backend cross-checks: every backend built (rgbdgmm::backends, listed by
+# cmake/backends.cmake) against the reference, every frame's state and masks
+# byte for byte.
+rgbdgmm_add_test(backends test_backends.cpp LIBS rgbdgmm::backends)
+rgbdgmm_add_test(registration_backends test_registration_backends.cpp LIBS rgbdgmm::backends)
 # The other M and every fusion rule: a second translation unit, compiled in parallel.
 target_sources(test_backends PRIVATE test_backends_matrix.cpp)
 # 10^5 frames on 8x8 pixels: the model's invariants after every frame.

@@ -1,7 +1,8 @@
 // tests/backend_cases.hpp - the backend configurations the cross-checks
-// run (threaded with several thread counts, OpenCL where built) and the runs
+// run, derived from rgbdgmm::BuiltBackends (every backend but the reference,
+// each with several thread counts where its Options take one), and the runs
 // they share: the moving-object scene and the adversarial models, each
-// compared with the scalar backend after every frame.
+// compared with the reference backend after every frame.
 #pragma once
 
 #include <doctest/doctest.h>
@@ -9,47 +10,80 @@
 #include <algorithm>
 #include <chrono>
 #include <string>
+#include <tuple>
 
 #include "cross_check.hpp"
-#include "rgbdgmm/backends/threaded.hpp"
-#ifdef RGBDGMM_TEST_OPENCL
-#include "rgbdgmm/backends/opencl.hpp"
-#endif
+#include "rgbdgmm/backends/all.hpp"
 
 namespace xcheck {
 
-template <int Threads>
-struct ThreadedCase {
-    using backend = ThreadedBackend;
-    static ThreadedBackend::Options options()
+/// The backend every other one must equal byte for byte.
+using Reference = first_backend<BuiltBackends>;
+
+/// One configuration of a backend: its default Options, with `Threads`
+/// threads where they take a count (0: the default count).
+template <class Backend, int Threads = 0>
+struct BackendCase {
+    using backend = Backend;
+    static typename Backend::Options options()
     {
-        ThreadedBackend::Options o;
-        o.threads = Threads;
+        typename Backend::Options o{};
+        if constexpr (Threads > 0) o.threads = Threads;
         return o;
     }
     static std::string name()
     {
-        return std::string("threaded(") + std::to_string(Threads) + ")";
+        return Threads > 0 ? std::string(Backend::name) + "(" + std::to_string(Threads) + ")" : std::string(Backend::name);
     }
-    /// Frames of the large (640x480, 641x479) runs.
-    static constexpr int large_frames = Threads == 2 ? 130 : 40;
+    /// Frames of the large (640x480, 641x479) runs: the most for the
+    /// configuration that runs everywhere (two threads), fewer for the others.
+    static constexpr int large_frames = Threads == 2 ? 130 : Threads > 0 ? 40 : 60;
 };
 
-struct ScalarCanaryCase {
-    using backend = ScalarBackend;
-    static ScalarBackend::Options options() { return {}; }
-    static std::string name() { return "scalar"; }
-    static constexpr int large_frames = 0;
-};
+// The one place that says how each backend is tested.
+/// Every configuration a backend is cross-checked in: one, two and seven
+/// threads (one band, an even split, more threads than some frames have
+/// rows) where its Options take a count, else its defaults.
+template <class Backend>
+using configurations_of =
+    std::conditional_t<has_thread_count<Backend>::value,
+                       std::tuple<BackendCase<Backend, 1>, BackendCase<Backend, 2>, BackendCase<Backend, 7>>,
+                       std::tuple<BackendCase<Backend>>>;
+/// The configuration of a backend the single-configuration checks use.
+template <class Backend>
+using main_configuration = std::conditional_t<has_thread_count<Backend>::value, BackendCase<Backend, 2>, BackendCase<Backend>>;
 
-#ifdef RGBDGMM_TEST_OPENCL
-struct OpenCLCase {
-    using backend = OpenCLBackend;
-    static OpenCLBackend::Options options() { return OpenCLBackend::Options{}; }
-    static std::string name() { return "opencl"; }
-    static constexpr int large_frames = 60;
-};
-#endif
+namespace detail {
+template <class... Tuples>
+using tuple_cat_t = decltype(std::tuple_cat(std::declval<Tuples>()...));
+
+template <class Reference, class... Backends>
+auto checked_configurations(BackendList<Reference, Backends...>) -> tuple_cat_t<configurations_of<Backends>...>;
+template <class Reference, class... Backends>
+auto checked_main(BackendList<Reference, Backends...>) -> std::tuple<main_configuration<Backends>...>;
+template <class... Backends>
+auto every_main(BackendList<Backends...>) -> std::tuple<main_configuration<Backends>...>;
+}  // namespace detail
+
+/// Every configuration of every backend but the reference (doctest's
+/// TEST_CASE_TEMPLATE_APPLY takes these tuples).
+using CheckedConfigurations = decltype(detail::checked_configurations(BuiltBackends{}));
+/// The main configuration of every backend but the reference.
+using CheckedBackends = decltype(detail::checked_main(BuiltBackends{}));
+/// The main configuration of every backend, the reference included.
+using EveryBackend = decltype(detail::every_main(BuiltBackends{}));
+
+/// Calls f(type_tag<Case>{}) for each Case of a tuple of them.
+template <class... Cases, class F>
+void for_each_case(std::tuple<Cases...>*, F&& f)
+{
+    (f(type_tag<Cases>{}), ...);
+}
+template <class Tuple, class F>
+void for_each_case(F&& f)
+{
+    for_each_case(static_cast<Tuple*>(nullptr), f);
+}
 
 /// What differs between two runners after a frame, result and state; empty
 /// where nothing does.
@@ -62,14 +96,14 @@ std::string frame_difference(const Ref& ref, const Got& got)
     return same_result && same_state ? std::string() : report;
 }
 
-/// Runs `frames` frames of the scene through the scalar backend and Case's,
+/// Runs `frames` frames of the scene through the reference backend and Case's,
 /// comparing everything after each frame; gives the first difference, or
 /// nothing where every frame agreed.
 template <class Case, class P>
 std::string scene_difference(int w, int h, int frames)
 {
     Scene scene(w, h);
-    Runner<P, ScalarBackend> ref(w, h);
+    Runner<P, Reference> ref(w, h);
     Runner<P, typename Case::backend> got(w, h, Case::options());
     for (int n = 0; n < frames; ++n) {
         scene.render(n);
@@ -80,7 +114,7 @@ std::string scene_difference(int w, int h, int frames)
         const std::string report = frame_difference(ref, got);
         if (!report.empty())
             return Case::name() + " " + policy_name<P>() + " " + std::to_string(w) + "x" + std::to_string(h) +
-                   " frame " + std::to_string(n) + " differs from the scalar backend:\n" + report;
+                   " frame " + std::to_string(n) + " differs from the reference backend:\n" + report;
     }
     return {};
 }
@@ -216,27 +250,27 @@ template <class Case, class P>
 bool adversarial_run(int w, int h)
 {
     Scene scene(w, h, 777u);
-    Runner<P, ScalarBackend> ref(w, h);
-    Runner<P, typename Case::backend> got(w, h, Case::options());
+    EngineRunner<P, Reference> ref(w, h);
+    EngineRunner<P, typename Case::backend> got(w, h, Case::options());
     const State start = crafted_state<P>(w, h);
-    ref.set_state(start, 10);
-    got.set_state(start, 10);
+    ref.set_state(start);
+    got.set_state(start);
     for (int n = 0; n < 36; ++n) {
         scene.render(n * 9);
         const FrameInputs in = scene.inputs<P>();
         const FrameParams fp = adversarial_params(n);
-        ref.apply_raw(in, fp);
-        got.apply_raw(in, fp);
+        ref.apply(in, fp);
+        got.apply(in, fp);
         const std::string report = frame_difference(ref, got);
         if (!report.empty()) {
             FAIL_CHECK(Case::name() << " " << policy_name<P>() << " " << w << "x" << h << " adversarial frame " << n
-                                    << " differs from the scalar backend:\n"
+                                    << " differs from the reference backend:\n"
                                     << report);
             return false;
         }
         if (n == 17) {  // start over from the crafted model once more
-            ref.set_state(start, 10);
-            got.set_state(start, 10);
+            ref.set_state(start);
+            got.set_state(start);
         }
     }
     return true;

@@ -59,7 +59,7 @@ int canary_mismatches(const typename Backend::Options& options, float* first)
 {
     const CanaryValues v = find_canary();
     const int w = 17;
-    typename Backend::template Engine<CanaryPolicy> engine(w, 1, w, 1, options);
+    EngineRunner<CanaryPolicy, Backend> engine(w, 1, options);
     State s = State::for_policy<CanaryPolicy>(w, 1, w, 1);
     for (int p = 0; p < w; ++p) {
         s.colour.modes_used[p] = 1;
@@ -75,8 +75,7 @@ int canary_mismatches(const typename Backend::Options& options, float* first)
     const std::vector<std::uint8_t> black(static_cast<std::size_t>(w) * 3, 0);
     FrameInputs in;
     in.colour = ImageView::bgr8(black.data(), w, 1);
-    Result r = make_result<CanaryPolicy>(w, 1);
-    engine.process(in, fp, r);
+    const Result& r = engine.apply(in, fp);
     int bad = 0;
     for (int p = 0; p < w; ++p) bad += std::memcmp(&r.colour_margin.data[p], &v.unfused, sizeof(float)) != 0;
     *first = r.colour_margin.data[0];

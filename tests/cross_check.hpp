@@ -1,6 +1,7 @@
 // tests/cross_check.hpp - what the backend cross-checks share: a synthetic
-// RGB-D scene, a runner that drives any backend's engine as the front end
-// does, and byte comparisons that say where two states or results differ.
+// RGB-D scene, a runner that drives any backend through the front end
+// (Segmenter), and byte comparisons that say where two states or results
+// differ.
 #pragma once
 
 #include <cmath>
@@ -166,48 +167,59 @@ Result make_result(int w, int h)
     return r;
 }
 
-/// Drives a backend's engine frame by frame exactly as Segmenter::run does
-/// (a learning rate of 1 restarts the model; derived constants per frame).
+/// Runs a backend through the front end, rgbdgmm::Segmenter, the inputs
+/// of any policy given as one FrameInputs: the cross-checks test what a
+/// program runs, checks and frame counting included.
 template <class P, class Backend>
 class Runner {
 public:
     Runner(int w, int h, const typename Backend::Options& options = {}, const Params& params = Params{})
-        : engine_(w, h, w, h, options), result_(make_result<P>(w, h)), params_(params)
+        : seg_(w, h, params, options)
     {
     }
+    /// One frame at learning rate lr (negative = automatic, 1 = restart).
     const Result& apply(const FrameInputs& in, double lr)
     {
-        if (lr == 1.0) {
-            engine_.clear();
-            frames_ = 0;
-        }
-        const FrameParams fp = derive_frame_params(params_, lr, frames_ + 1);
-        engine_.process(in, fp, result_);
-        ++frames_;
-        return result_;
+        if constexpr (P::has_colour && P::has_depth)
+            return seg_.apply(in.colour, in.depth, lr);
+        else if constexpr (P::has_colour)
+            return seg_.apply(in.colour, lr);
+        else
+            return seg_.apply(in.depth, lr);
     }
-    /// One frame with frame constants given directly.
-    const Result& apply_raw(const FrameInputs& in, const FrameParams& fp)
+    /// The model, frames_seen included.
+    State state() const { return seg_.state(); }
+    void set_state(const State& s) { seg_.set_state(s); }
+    const Result& result() const { return seg_.result(); }
+
+private:
+    Segmenter<P, Backend> seg_;
+};
+
+/// The one path around the front end: a backend's engine given each
+/// frame's constants directly, for the values no Params derive (a learning
+/// rate of 1e-30, both variance clamps equal, no pruning prior) and for
+/// models the front end would refuse (weights summing past 1, denormals).
+/// Nothing else in the tests drives an engine frame by frame.
+template <class P, class Backend>
+class EngineRunner {
+public:
+    EngineRunner(int w, int h, const typename Backend::Options& options = {})
+        : engine_(w, h, w, h, options), result_(make_result<P>(w, h))
+    {
+    }
+    const Result& apply(const FrameInputs& in, const FrameParams& fp)
     {
         engine_.process(in, fp, result_);
-        ++frames_;
         return result_;
     }
     const State& state() const { return engine_.state(); }
-    void set_state(const State& s, std::uint64_t frames)
-    {
-        engine_.set_state(s);
-        frames_ = frames;
-    }
-    std::uint64_t frames() const { return frames_; }
-    typename Backend::template Engine<P>& engine() { return engine_; }
+    void set_state(const State& s) { engine_.set_state(s); }
     const Result& result() const { return result_; }
 
 private:
     typename Backend::template Engine<P> engine_;
     Result result_;
-    Params params_;
-    std::uint64_t frames_ = 0;
 };
 
 inline std::string hex_of(const void* p, std::size_t n)

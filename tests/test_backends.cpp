@@ -1,6 +1,7 @@
-// Cross-checks: every backend against the scalar reference, byte for byte,
+// Cross-checks: every backend against the reference (scalar), byte for byte,
 // the whole state and every mask and margin after every frame. One test body
-// per check, instantiated for each backend configuration (doctest templates).
+// per check, instantiated for each backend configuration of backend_cases.hpp
+// (doctest templates).
 // test_backends_matrix.cpp, built into the same program, adds the other M and
 // every fusion rule.
 #include <doctest/doctest.h>
@@ -63,11 +64,11 @@ TEST_CASE_TEMPLATE_DEFINE("fused multiply-add canary: margins carry the unfused 
                                          << ", fused " << value_text(v.fused));
 }
 
-TEST_CASE_TEMPLATE_DEFINE("Segmenter runs on the backend tag and matches the scalar one", Case, segmenter_id)
+TEST_CASE_TEMPLATE_DEFINE("Segmenter runs on the backend tag and matches the reference one", Case, segmenter_id)
 {
     using P = Policy<Mixtures<4>, ColourBgr8, Depth16>;
     Scene scene(33, 9);
-    Segmenter<P, ScalarBackend> ref(33, 9);
+    Segmenter<P, Reference> ref(33, 9);
     Segmenter<P, typename Case::backend> got(33, 9, Params{}, Case::options());
     for (int n = 0; n < 30; ++n) {
         scene.render(n);
@@ -81,18 +82,12 @@ TEST_CASE_TEMPLATE_DEFINE("Segmenter runs on the backend tag and matches the sca
     CHECK(got.state().frames_seen == 30);
 }
 
-TEST_CASE_TEMPLATE_INVOKE(cross_check_scene_id, ThreadedCase<1>, ThreadedCase<2>, ThreadedCase<7>);
-TEST_CASE_TEMPLATE_INVOKE(adversarial_id, ThreadedCase<1>, ThreadedCase<2>, ThreadedCase<7>);
-TEST_CASE_TEMPLATE_INVOKE(canary_id, ScalarCanaryCase, ThreadedCase<2>);
-TEST_CASE_TEMPLATE_INVOKE(segmenter_id, ThreadedCase<2>);
-#ifdef RGBDGMM_TEST_OPENCL
-TEST_CASE_TEMPLATE_INVOKE(cross_check_scene_id, OpenCLCase);
-TEST_CASE_TEMPLATE_INVOKE(adversarial_id, OpenCLCase);
-TEST_CASE_TEMPLATE_INVOKE(canary_id, OpenCLCase);
-TEST_CASE_TEMPLATE_INVOKE(segmenter_id, OpenCLCase);
-#endif
+TEST_CASE_TEMPLATE_APPLY(cross_check_scene_id, CheckedConfigurations);
+TEST_CASE_TEMPLATE_APPLY(adversarial_id, CheckedConfigurations);
+TEST_CASE_TEMPLATE_APPLY(canary_id, EveryBackend);
+TEST_CASE_TEMPLATE_APPLY(segmenter_id, CheckedBackends);
 
-#ifdef RGBDGMM_TEST_OPENCL
+#ifdef RGBDGMM_HAVE_BACKEND_OPENCL
 namespace {
 
 /// A user-written rule: the depth mask where depth has a reading, else colour.
@@ -170,8 +165,7 @@ TEST_CASE("opencl: programs are built once per context and a failed build throws
 TEST_CASE("opencl: a user-written fusion rule runs the same on the device")
 {
     using P = Policy<Mixtures<3>, ColourBgr8, Depth16, DepthFirst>;
-    CHECK(cross_check_scene<OpenCLCase, P>(23, 11, 100));
-    CHECK(cross_check_scene<ThreadedCase<2>, P>(23, 11, 100));
+    for_each_case<CheckedBackends>([](auto tag) { CHECK(cross_check_scene<typename decltype(tag)::type, P>(23, 11, 100)); });
 }
 
 TEST_CASE("opencl: pipelined frames come back in order, equal to the synchronous path")

@@ -86,14 +86,9 @@ TEST_CASE_TEMPLATE_DEFINE("every fusion rule: every frame and adversarial model 
     MESSAGE(Case::name() << ": fusion rules " << seconds_since(t0) << " s");
 }
 
-TEST_CASE_TEMPLATE_INVOKE(modes_id, ThreadedCase<1>, ThreadedCase<2>, ThreadedCase<7>);
-TEST_CASE_TEMPLATE_INVOKE(modes_adversarial_id, ThreadedCase<1>, ThreadedCase<2>, ThreadedCase<7>);
-TEST_CASE_TEMPLATE_INVOKE(fusion_rules_id, ThreadedCase<1>, ThreadedCase<2>, ThreadedCase<7>);
-#ifdef RGBDGMM_TEST_OPENCL
-TEST_CASE_TEMPLATE_INVOKE(modes_id, OpenCLCase);
-TEST_CASE_TEMPLATE_INVOKE(modes_adversarial_id, OpenCLCase);
-TEST_CASE_TEMPLATE_INVOKE(fusion_rules_id, OpenCLCase);
-#endif
+TEST_CASE_TEMPLATE_APPLY(modes_id, CheckedConfigurations);
+TEST_CASE_TEMPLATE_APPLY(modes_adversarial_id, CheckedConfigurations);
+TEST_CASE_TEMPLATE_APPLY(fusion_rules_id, CheckedConfigurations);
 
 TEST_CASE("the scene tells every fusion rule apart, so the rule cross-checks see each one's own masks")
 {
@@ -152,7 +147,7 @@ TEST_CASE("compare_result compares every plane of Result, whatever planes it has
     CHECK(planes_caught(base, std::make_index_sequence<static_cast<std::size_t>(result_planes)>{}) == result_planes);
 }
 
-#ifdef RGBDGMM_TEST_OPENCL
+#ifdef RGBDGMM_HAVE_BACKEND_OPENCL
 namespace {
 
 /// The margin rule on the host, the veto rule's text on the device: the rule
@@ -167,7 +162,7 @@ struct MarginOnHostVetoOnDevice : MarginFusion {
 TEST_CASE("opencl: a rule whose device text differs from its host code fails the rule cross-check")
 {
     const std::string difference =
-        scene_difference<OpenCLCase, RuleWithDepth16<MarginOnHostVetoOnDevice>>(37, 19, 300);
+        scene_difference<BackendCase<OpenCLBackend>, RuleWithDepth16<MarginOnHostVetoOnDevice>>(37, 19, 300);
     CHECK_MESSAGE(difference.find("fused_mask") != std::string::npos, difference);
 }
 #endif

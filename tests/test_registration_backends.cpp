@@ -12,12 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "backend_cases.hpp"
 #include "cross_check.hpp"
 #include "fusion_rules.hpp"
-#include "rgbdgmm/backends/threaded.hpp"
-#ifdef RGBDGMM_TEST_OPENCL
-#include "rgbdgmm/backends/opencl.hpp"
-#endif
 
 using namespace xcheck;
 
@@ -95,13 +92,6 @@ struct CandidateOf : Candidate {
     Seg<P, Backend> seg;
 };
 
-ThreadedBackend::Options threads(int n)
-{
-    ThreadedBackend::Options o;
-    o.threads = n;
-    return o;
-}
-
 /// Runs `frames` frames through the scalar reference and every candidate;
 /// returns false at the first difference (reported with FAIL_CHECK).
 template <class P>
@@ -109,14 +99,12 @@ bool cross_check(const Calibration& c, RegistrationOrder order, bool fill, int f
 {
     RegistrationOptions ro;
     ro.fill_cracks = fill;
-    Seg<P, ScalarBackend> ref(c, Params{}, order, ro);
+    Seg<P, Reference> ref(c, Params{}, order, ro);
     std::vector<std::unique_ptr<Candidate>> got;
-    for (int n : {1, 2, 7})
-        got.push_back(std::make_unique<CandidateOf<P, ThreadedBackend>>("threaded(" + std::to_string(n) + ")", c, order,
-                                                                       ro, threads(n)));
-#ifdef RGBDGMM_TEST_OPENCL
-    got.push_back(std::make_unique<CandidateOf<P, OpenCLBackend>>("opencl", c, order, ro, OpenCLBackend::Options{}));
-#endif
+    for_each_case<CheckedConfigurations>([&](auto tag) {
+        using Case = typename decltype(tag)::type;
+        got.push_back(std::make_unique<CandidateOf<P, typename Case::backend>>(Case::name(), c, order, ro, Case::options()));
+    });
     // One scene when both cameras have one size (rendering is not free).
     const bool one_size = c.colour.width == c.depth.width && c.colour.height == c.depth.height;
     Scene colour_scene(c.colour.width, c.colour.height);
@@ -159,11 +147,6 @@ using Fused16 = Policy<Mixtures<3>, ColourBgr8, Depth16>;
 using Fused32 = Policy<Mixtures<3>, ColourBgr8, DepthMetres32>;
 using Augmented16 = Policy<Mixtures<3>, AugmentedBgrd, Depth16>;
 
-double seconds_since(std::chrono::steady_clock::time_point t0)
-{
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 }  // namespace
 
 TEST_CASE("registration, 37x19 depth -> 41x23 colour: every backend equals the scalar reference")
@@ -196,7 +179,7 @@ TEST_CASE("registration, Kinect v1 default 640x480: every backend equals the sca
 TEST_CASE("registration: a backend refuses an identity registration it was never meant to get")
 {
     const Registration reg(identity_calibration(8, 6));
-    ThreadedBackend::Engine<Fused16> engine(8, 6, 8, 6, threads(2));
+    ThreadedBackend::Engine<Fused16> engine(8, 6, 8, 6, BackendCase<ThreadedBackend, 2>::options());
     std::vector<std::uint8_t> bgr(8 * 6 * 3, 0);
     std::vector<std::uint16_t> mm(8 * 6, 1000);
     FrameInputs in{ImageView::bgr8(bgr.data(), 8, 6), ImageView::depth16(mm.data(), 8, 6)};
