@@ -10,7 +10,8 @@
 # header and rgbdgmm::BuiltBackends, in registration order, so the first one
 # registered is the reference the others are checked against; and the target
 # rgbdgmm::backends carrying them all. The tool's dispatch, the tests and the
-# bench iterate that list, and RGBDGMM_BACKENDS names it for CMake code.
+# bench iterate that list; for CMake code RGBDGMM_BACKENDS names it and the
+# global properties RGBDGMM_BACKEND_<name>_TAG / _HEADER give each entry.
 
 set_property(GLOBAL PROPERTY RGBDGMM_BACKENDS "")
 
