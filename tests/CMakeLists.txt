@@ -81,6 +81,15 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
         -DFLAGS=-ffast-math "-DEXPECTED=rgbdgmm: this translation unit is compiled with -ffast-math"
         -P ${CMAKE_CURRENT_SOURCE_DIR}/compile/expect_error.cmake)
 endif()
+# A backend breaking the engine contract (rgbdgmm/engine_contract.hpp) stops
+# the build with the message naming what is missing.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    add_test(NAME engine_contract_refused COMMAND ${CMAKE_COMMAND}
+        -DCOMPILER=${CMAKE_CXX_COMPILER} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/compile/engine_without_clear.cpp
+        "-DINCLUDES=${PROJECT_SOURCE_DIR}/include;${EIGEN3_INCLUDE_DIR}" -DFLAGS=
+        "-DEXPECTED=Engine<P> has no clear(); expected `void clear()`"
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/compile/expect_error.cmake)
+endif()
 rgbdgmm_add_test(registration test_registration.cpp)
 if(TARGET rgbdgmm::opencv)
     rgbdgmm_add_test(calibration_yaml test_calibration_yaml.cpp LIBS opencv)
@@ -101,17 +110,11 @@ if(TARGET rgbdgmm::opencv)
     set_tests_properties(fuzz_sequence PROPERTIES TIMEOUT 60)
 endif()
 
-# Backend cross-checks (threaded, and OpenCL where the target exists): every
-# frame's state and masks against the scalar backend, byte for byte.
-if(TARGET rgbdgmm::opencl)
-    rgbdgmm_add_test(backends test_backends.cpp LIBS rgbdgmm::threaded rgbdgmm::opencl)
-    target_compile_definitions(test_backends PRIVATE RGBDGMM_TEST_OPENCL=1)
-    rgbdgmm_add_test(registration_backends test_registration_backends.cpp LIBS rgbdgmm::threaded rgbdgmm::opencl)
-    target_compile_definitions(test_registration_backends PRIVATE RGBDGMM_TEST_OPENCL=1)
-else()
-    rgbdgmm_add_test(backends test_backends.cpp LIBS rgbdgmm::threaded)
-    rgbdgmm_add_test(registration_backends test_registration_backends.cpp LIBS rgbdgmm::threaded)
-endif()
+# Backend cross-checks: every backend built (rgbdgmm::backends, listed by
+# cmake/backends.cmake) against the reference, every frame's state and masks
+# byte for byte.
+rgbdgmm_add_test(backends test_backends.cpp LIBS rgbdgmm::backends)
+rgbdgmm_add_test(registration_backends test_registration_backends.cpp LIBS rgbdgmm::backends)
 # The other M and every fusion rule: a second translation unit, compiled in parallel.
 target_sources(test_backends PRIVATE test_backends_matrix.cpp test_backends_layouts.cpp)
 # 10^5 frames on 8x8 pixels: the model's invariants after every frame.

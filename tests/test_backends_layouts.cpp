@@ -56,10 +56,7 @@ TEST_CASE_TEMPLATE_DEFINE("ColourRgb8, ColourBgra8, Gray8: every frame of the sc
     MESSAGE(Case::name() << ": other colour layouts " << seconds_since(t0) << " s");
 }
 
-TEST_CASE_TEMPLATE_INVOKE(other_layouts_id, ThreadedCase<2>, ThreadedCase<7>);
-#ifdef RGBDGMM_TEST_OPENCL
-TEST_CASE_TEMPLATE_INVOKE(other_layouts_id, OpenCLCase);
-#endif
+TEST_CASE_TEMPLATE_APPLY(other_layouts_id, CheckedBackends);
 
 TEST_CASE("ColourRgb8 and ColourBgra8 give ColourBgr8's model and masks, bit for bit, on the same scene")
 {
