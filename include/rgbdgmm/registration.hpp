@@ -1,7 +1,8 @@
 // rgbdgmm/registration.hpp - depth-to-colour registration on the host: the
-// derived float constants, the undistortion lookup table, and the scalar
-// reference that runs the kernel passes of kernel/registration.h over whole
-// images, one pixel at a time.
+// derived float constants, the undistortion lookup table, the host loops of
+// the kernel passes of kernel/registration.h on row bands
+// (RegistrationPasses), and the scalar reference that runs them over whole
+// images.
 //
 // What it does. Every depth pixel with a reading is back-projected along its
 // undistorted ray (a lookup table computed once here), moved into the colour
@@ -36,20 +37,17 @@
 // With a calibration where is_identity() holds (already-registered data) the
 // two orders coincide and the mapping is an exact copy.
 //
-// Cost of this scalar reference, 640x480 -> 640x480, Kinect v1 default, a
-// room scene with ~5 % holes, crack fill on, one thread, process CPU time on
-// the project's shared 2-core EPYC (tests/test_registration.cpp prints it):
-//   g++ 12 -O2:               run() ~2.0-2.5 ms, register_depth() ~1.7-2.0 ms
-//   g++ 12 -O3 -march=native: run() ~1.5-2.3 ms, register_depth() ~1.2-1.5 ms
-// About 40 % is the projection (vectorised, 4 lanes at -O2), 25 % the
-// nearest-wins minima (a scatter: not vectorisable), 35 % resolve and crack
-// fill (a gather). That is about one depth-mixture update, not a fifth of
-// one: the per-sample work (rotation, perspective divide, a 5-coefficient
-// distortion, two roundings) is of the order of a mixture's per-pixel work.
-// Every pass is per pixel and independent within the pass, so the threaded
-// and OpenCL backends divide it; and with already-registered data
-// (identity_calibration) it is a copy (~0.35 ms at -O2).
-// Construction builds the lookup table: ~45 ms for the Kinect default.
+// What a frame costs, and why. The per-sample work (rotation, perspective
+// divide, a 5-coefficient distortion, two roundings) is of the order of a
+// mixture's per-pixel work, so registering a frame costs about one
+// depth-mixture update, shared between the projection (vectorised), the
+// nearest-wins minima (a scatter: not vectorisable) and the resolve with its
+// crack fill (a gather). Every pass is per pixel and independent within the
+// pass, so the threaded and OpenCL backends divide it; with already-
+// registered data (identity_calibration) it is a copy. Construction builds
+// the lookup table (one iterative undistortion per depth pixel): build a
+// Registration once per calibration. bench/bench_backends.cpp
+// (host_registration) and tests/test_registration.cpp measure it.
 #pragma once
 
 #include "calibration.hpp"
@@ -130,6 +128,87 @@ struct RegistrationOptions {
     bool identity_shortcut = true;
 };
 
+class Registration;
+
+/// The registration passes of kernel/registration.h on the host, one band of
+/// rows at a time, over scratch planes this object owns: the one place the
+/// host loops live. Registration::run() and register_depth() run each pass as
+/// one band over all rows; the threaded backend runs the same members on its
+/// bands, each pass joined before the next starts (a pass reads what the
+/// previous one wrote for every row). Within a pass, bands must be disjoint
+/// row ranges; they may run on different threads at once, in any order.
+///
+/// Why any cut into bands gives the same bytes: the projection and the
+/// resolve are pure functions of one pixel; the nearest pass is a minimum per
+/// colour pixel, which a band takes alone over the colour rows it owns (no
+/// other band writes them), so it needs no locked operations and its result
+/// does not depend on how the rows were cut.
+///
+/// Usage per frame: prepare(reg) once, then project_rows over every depth
+/// row, nearest_rows over every colour row, then resolve_rows (or
+/// resolve_depth_rows, when nearest_rows ran without winners) over every
+/// colour row. Rows are [y0, y1) with 0 <= y0 <= y1 <= the grid's height.
+class RegistrationPasses {
+public:
+    /// Sizes the planes for reg's two grids; keeps them (and their contents)
+    /// while the sizes stay the same.
+    void prepare(const Registration& reg);
+
+    /// A depth-grid plane for the frame as millimetres (0 = no reading), for
+    /// a caller that converts its frame row by row before project_rows.
+    float* depth_mm() { return depth_mm_.data(); }
+
+    /// Pass 1's per-sample half on depth rows [y0, y1): rgbdgmm_reg_project
+    /// for each pixel of depth_mm (the whole depth-grid plane; only these rows
+    /// are read) into target (RGBDGMM_REG_NONE where it lands nowhere) and
+    /// zbits, and for each row the range of colour indices its samples reach.
+    void project_rows(const Registration& reg, const float* depth_mm, int y0, int y1);
+
+    /// Pass 1's minima (and pass 2's, with_winner) for the colour pixels of
+    /// rows [y0, y1): every depth pixel landing there, in ascending index,
+    /// lowers zkey when strictly nearer and then names itself the winner.
+    /// That is the minimum key and, among equal keys, the smallest index:
+    /// what the atomic scatter and claim of kernel/registration.h leave, in
+    /// any order. Depth rows whose samples all land elsewhere are skipped.
+    void nearest_rows(const Registration& reg, int y0, int y1, bool with_winner);
+
+    /// Pass 3 on colour rows [y0, y1): the registered depth, label and
+    /// margin, as rgbdgmm_reg_resolve gives them. label and margin are the
+    /// depth grid's; the outputs are whole colour-grid planes, of which these
+    /// rows are written. Needs nearest_rows with_winner.
+    void resolve_rows(const Registration& reg, const std::uint8_t* label, const float* margin, float* out_depth_mm,
+                      std::uint8_t* out_label, float* out_margin, int y0, int y1);
+
+    /// Pass 3 without labels on colour rows [y0, y1), as
+    /// rgbdgmm_reg_resolve_depth gives it, into the colour-grid plane
+    /// out_depth_mm.
+    void resolve_depth_rows(const Registration& reg, float* out_depth_mm, int y0, int y1);
+
+    /// The colour-grid results of the nearest pass: zkey, and winner where
+    /// zkey is not RGBDGMM_REG_NONE.
+    const rgbdgmm_u32* zkey() const { return zkey_.data(); }
+    const rgbdgmm_u32* winner() const { return winner_.data(); }
+
+private:
+    void check_rows(const Registration& reg, int y0, int y1, bool colour_grid, const char* pass) const;
+    template <bool with_winner>
+    void nearest_band(int depth_width, int y0, rgbdgmm_u32 lo, rgbdgmm_u32 span);
+    /// zkey and winner have one spare slot per colour row past the image: the
+    /// band starting at row y0 sends the samples it does not own there, so
+    /// no two bands write one slot.
+    std::size_t spare_slot(int y0) const { return row_spare_ + static_cast<std::size_t>(y0); }
+    static void project_range(const rgbdgmm_reg_params& params, int i0, int i1, const float* __restrict dx,
+                              const float* __restrict dy, const float* __restrict dz, const float* __restrict mm,
+                              rgbdgmm_u32* __restrict tg, rgbdgmm_u32* __restrict zb);
+
+    std::vector<float> depth_mm_;                   // depth grid
+    std::vector<rgbdgmm_u32> target_, zbits_;       // depth grid
+    std::vector<rgbdgmm_u32> row_first_, row_end_;  // per depth row: the colour indices [first, end) it reaches
+    std::vector<rgbdgmm_u32> zkey_, winner_;        // colour grid, then the spare slots
+    std::size_t row_spare_ = 0;                     // index of the first spare slot
+    std::vector<int> empty_;                        // colour grid: each band lists its pixels without a sample
+};
+
 /// The scalar reference of registration, and the holder of what every
 /// backend needs: params() (float constants) and dir_x()/dir_y()/dir_z()
 /// (lookup table). An object keeps scratch buffers, so one object must not
@@ -154,12 +233,7 @@ public:
         fill_ = options_.fill_cracks && !calib_.is_identity();
         build_params();
         build_rays();
-        const std::size_t nd = depth_pixels(), nc = colour_pixels();
-        target_.resize(nd);
-        zbits_.resize(nd);
-        zkey_.resize(nc + 1);  // + a dummy slot, see scatter()
-        winner_.resize(nc + 1);
-        empty_.resize(nc);
+        passes_.prepare(*this);
     }
 
     const Calibration& calibration() const { return calib_; }
@@ -192,9 +266,9 @@ public:
     void run(const float* depth_mm, const std::uint8_t* label, const float* margin, float* out_depth_mm,
              std::uint8_t* out_label, float* out_margin)
     {
-        const int nc = static_cast<int>(colour_pixels());
         if (identity_) {
-            for (int j = 0; j < nc; ++j) {
+            const std::size_t nc = colour_pixels();
+            for (std::size_t j = 0; j < nc; ++j) {
                 const bool ok = rgbdgmm_reg_has_depth(depth_mm[j]);
                 out_depth_mm[j] = ok ? depth_mm[j] : 0.0f;
                 out_label[j] = ok ? label[j] : std::uint8_t(0);
@@ -202,72 +276,33 @@ public:
             }
             return;
         }
-        scatter(depth_mm, true);
-        // rgbdgmm_reg_resolve for every colour pixel, arranged for speed: the
-        // pixels with a sample are resolved without branches (winner[] always
-        // holds some valid depth index, so the gather is safe even where the
-        // result is discarded), and only the empty ones, listed on the way,
-        // go through the kernel function and its crack fill.
-        const rgbdgmm_u32* zk = zkey_.data();
-        const rgbdgmm_u32* wn = winner_.data();
-        int* empty = empty_.data();
-        int n_empty = 0;
-        for (int j = 0; j < nc; ++j) {
-            const rgbdgmm_u32 k = zk[j], src = wn[j];
-            const bool has = k != RGBDGMM_REG_NONE;
-            const std::uint8_t lab = label[src];
-            const float mar = margin[src];
-            out_depth_mm[j] = has ? rgbdgmm_reg_bits_float(k) : 0.0f;
-            out_label[j] = has ? lab : std::uint8_t(0);
-            out_margin[j] = has ? mar : -1.0f;
-            empty[n_empty] = j;
-            n_empty += has ? 0 : 1;
-        }
-        if (!fill_) return;
-        const int w = colour_width();
-        for (int e = 0; e < n_empty; ++e) {
-            const int j = empty[e];
-            rgbdgmm_reg_resolve(&params_, j % w, j / w, 1, zk, wn, label, margin, out_depth_mm, out_label, out_margin);
-        }
+        passes_.project_rows(*this, depth_mm, 0, depth_height());
+        passes_.nearest_rows(*this, 0, colour_height(), true);
+        passes_.resolve_rows(*this, label, margin, out_depth_mm, out_label, out_margin, 0, colour_height());
     }
 
     /// Order (b): registers a raw depth image (float mm; 0 = no reading).
     void register_depth(const float* depth_mm, float* out_depth_mm)
     {
-        const int nc = static_cast<int>(colour_pixels());
         if (identity_) {
-            for (int j = 0; j < nc; ++j) out_depth_mm[j] = rgbdgmm_reg_has_depth(depth_mm[j]) ? depth_mm[j] : 0.0f;
+            const std::size_t nc = colour_pixels();
+            for (std::size_t j = 0; j < nc; ++j)
+                out_depth_mm[j] = rgbdgmm_reg_has_depth(depth_mm[j]) ? depth_mm[j] : 0.0f;
             return;
         }
-        scatter(depth_mm, false);
-        // rgbdgmm_reg_resolve_depth for every colour pixel; as in run(), the
-        // crack fill visits only the empty pixels.
-        const rgbdgmm_u32* zk = zkey_.data();
-        int* empty = empty_.data();
-        int n_empty = 0;
-        for (int j = 0; j < nc; ++j) {
-            const rgbdgmm_u32 k = zk[j];
-            const bool has = k != RGBDGMM_REG_NONE;
-            out_depth_mm[j] = has ? rgbdgmm_reg_bits_float(k) : 0.0f;
-            empty[n_empty] = j;
-            n_empty += has ? 0 : 1;
-        }
-        if (!fill_) return;
-        const int w = colour_width();
-        for (int e = 0; e < n_empty; ++e) {
-            const int j = empty[e];
-            rgbdgmm_reg_resolve_depth(&params_, j % w, j / w, 1, zk, out_depth_mm);
-        }
+        passes_.project_rows(*this, depth_mm, 0, depth_height());
+        passes_.nearest_rows(*this, 0, colour_height(), false);
+        passes_.resolve_depth_rows(*this, out_depth_mm, 0, colour_height());
     }
 
     /// Order (b) from a 16-bit image: depth_mm = raw * float(depth_unit_mm).
     void register_depth(const std::uint16_t* raw, float* out_depth_mm)
     {
         const std::size_t nd = depth_pixels();
-        mm_.resize(nd);
+        float* mm = passes_.depth_mm();
         const float unit = depth_unit_mm();
-        for (std::size_t i = 0; i < nd; ++i) mm_[i] = static_cast<float>(raw[i]) * unit;
-        register_depth(mm_.data(), out_depth_mm);
+        for (std::size_t i = 0; i < nd; ++i) mm[i] = static_cast<float>(raw[i]) * unit;
+        register_depth(mm, out_depth_mm);
     }
 
     std::vector<float> register_depth(const std::vector<float>& depth_mm)
@@ -281,8 +316,8 @@ public:
     /// The pass buffers of the last call (zkey, and winner where zkey is not
     /// RGBDGMM_REG_NONE), for comparing a backend's intermediate results.
     /// colour_pixels() elements each.
-    const rgbdgmm_u32* zkey() const { return zkey_.data(); }
-    const rgbdgmm_u32* winner() const { return winner_.data(); }
+    const rgbdgmm_u32* zkey() const { return passes_.zkey(); }
+    const rgbdgmm_u32* winner() const { return passes_.winner(); }
 
 private:
     static void check_size(std::size_t got, std::size_t want, const char* what)
@@ -358,78 +393,193 @@ private:
             }
     }
 
-    // Pass 1's projection over all depth pixels: target[i] (colour index or
-    // RGBDGMM_REG_NONE) and zbits[i]. Blocks of a fixed count, no branches
-    // and unaliased pointers let g++/clang vectorise it even at -O2.
-    static void project_all(const rgbdgmm_reg_params& params, int nd, const float* __restrict dx,
-                            const float* __restrict dy, const float* __restrict dz, const float* __restrict depth_mm,
-                            rgbdgmm_u32* __restrict tg, rgbdgmm_u32* __restrict zb)
-    {
-        const rgbdgmm_reg_params p = params;
-        constexpr int block = 16;
-        int i = 0;
-        for (; i + block <= nd; i += block)
-            for (int k = 0; k < block; ++k) {
-                float zc;
-                const int j = rgbdgmm_reg_project(&p, dx[i + k], dy[i + k], dz[i + k], depth_mm[i + k], &zc);
-                tg[i + k] = static_cast<rgbdgmm_u32>(j);  // -1 -> RGBDGMM_REG_NONE
-                zb[i + k] = rgbdgmm_reg_float_bits(zc);
-            }
-        for (; i < nd; ++i) {
-            float zc;
-            const int j = rgbdgmm_reg_project(&p, dx[i], dy[i], dz[i], depth_mm[i], &zc);
-            tg[i] = static_cast<rgbdgmm_u32>(j);
-            zb[i] = rgbdgmm_reg_float_bits(zc);
-        }
-    }
-
-    // Passes 0-2, single-threaded. The projection runs in blocks of a fixed
-    // count without branches, which compilers vectorise (vector and scalar
-    // IEEE arithmetic round alike); then one ascending loop keeps, per colour
-    // pixel, the smallest key and the first index that reached it: the same
-    // result as the atomic scatter + claim passes.
-    void scatter(const float* depth_mm, bool with_winner)
-    {
-        const int nd = static_cast<int>(depth_pixels());
-        std::fill(zkey_.begin(), zkey_.end(), RGBDGMM_REG_NONE);
-        project_all(params_, nd, dir_x_.data(), dir_y_.data(), dir_z_.data(), depth_mm, target_.data(),
-                    zbits_.data());
-        const rgbdgmm_u32* tg = target_.data();
-        const rgbdgmm_u32* zb = zbits_.data();
-        // Samples that land nowhere go to a dummy slot past the image, so the
-        // loops have no data-dependent branches (holes and occlusions are
-        // irregular, and mispredictions would dominate).
-        const rgbdgmm_u32 dummy = static_cast<rgbdgmm_u32>(colour_pixels());
-        rgbdgmm_u32* zk = zkey_.data();
-        if (!with_winner) {
-            for (int i = 0; i < nd; ++i) {
-                const rgbdgmm_u32 j = tg[i] == RGBDGMM_REG_NONE ? dummy : tg[i];
-                const rgbdgmm_u32 k = zk[j];
-                zk[j] = zb[i] < k ? zb[i] : k;
-            }
-        } else {
-            rgbdgmm_u32* wn = winner_.data();
-            for (int i = 0; i < nd; ++i) {
-                const rgbdgmm_u32 j = tg[i] == RGBDGMM_REG_NONE ? dummy : tg[i];
-                const rgbdgmm_u32 k = zk[j], w = wn[j];
-                const bool take = zb[i] < k;
-                zk[j] = take ? zb[i] : k;
-                wn[j] = take ? static_cast<rgbdgmm_u32>(i) : w;
-            }
-        }
-        zk[dummy] = RGBDGMM_REG_NONE;
-    }
-
     Calibration calib_;
     RegistrationOptions options_;
     bool identity_ = false;
     bool fill_ = false;
     rgbdgmm_reg_params params_{};
     std::vector<float> dir_x_, dir_y_, dir_z_;
-    std::vector<rgbdgmm_u32> target_, zbits_;            // depth grid
-    std::vector<rgbdgmm_u32> zkey_, winner_;             // colour grid
-    std::vector<int> empty_;                             // colour pixels without a sample
-    std::vector<float> mm_;                              // uint16 -> mm scratch
+    RegistrationPasses passes_;
 };
+
+// ---------------------------------------------------------------------------
+// RegistrationPasses: the definitions (they need Registration complete).
+
+inline void RegistrationPasses::prepare(const Registration& reg)
+{
+    const std::size_t nd = reg.depth_pixels(), nc = reg.colour_pixels();
+    const std::size_t rows = static_cast<std::size_t>(reg.depth_height());
+    const std::size_t slots = nc + static_cast<std::size_t>(reg.colour_height());
+    if (target_.size() == nd && row_spare_ == nc && zkey_.size() == slots && row_first_.size() == rows) return;
+    depth_mm_.assign(nd, 0.0f);
+    target_.assign(nd, RGBDGMM_REG_NONE);
+    zbits_.assign(nd, RGBDGMM_REG_NONE);
+    row_first_.assign(rows, RGBDGMM_REG_NONE);
+    row_end_.assign(rows, 0);
+    zkey_.assign(slots, RGBDGMM_REG_NONE);
+    // Always some valid depth index, even where no sample won: resolve_rows
+    // gathers through it without a branch and drops the result there.
+    winner_.assign(slots, 0);
+    row_spare_ = nc;
+    empty_.assign(nc, 0);
+}
+
+inline void RegistrationPasses::check_rows(const Registration& reg, int y0, int y1, bool colour_grid,
+                                           const char* pass) const
+{
+    const int rows = colour_grid ? reg.colour_height() : reg.depth_height();
+    if (!(0 <= y0 && y0 <= y1 && y1 <= rows))
+        throw std::invalid_argument(std::string("rgbdgmm::RegistrationPasses::") + pass + ": rows [" +
+                                    std::to_string(y0) + ", " + std::to_string(y1) + "), expected 0 <= y0 <= y1 <= " +
+                                    std::to_string(rows));
+    if (target_.size() != reg.depth_pixels() || row_spare_ != reg.colour_pixels())
+        throw std::invalid_argument(std::string("rgbdgmm::RegistrationPasses::") + pass +
+                                    ": the planes are not sized for this registration; call prepare(reg) first");
+}
+
+// Blocks of a fixed count, no branches and unaliased pointers let g++/clang
+// vectorise it even at -O2 (vector and scalar IEEE arithmetic round alike).
+inline void RegistrationPasses::project_range(const rgbdgmm_reg_params& params, int i0, int i1,
+                                              const float* __restrict dx, const float* __restrict dy,
+                                              const float* __restrict dz, const float* __restrict mm,
+                                              rgbdgmm_u32* __restrict tg, rgbdgmm_u32* __restrict zb)
+{
+    const rgbdgmm_reg_params p = params;
+    constexpr int block = 16;
+    int i = i0;
+    for (; i + block <= i1; i += block)
+        for (int k = 0; k < block; ++k) {
+            float zc;
+            const int j = rgbdgmm_reg_project(&p, dx[i + k], dy[i + k], dz[i + k], mm[i + k], &zc);
+            tg[i + k] = static_cast<rgbdgmm_u32>(j);  // -1 -> RGBDGMM_REG_NONE
+            zb[i + k] = rgbdgmm_reg_float_bits(zc);
+        }
+    for (; i < i1; ++i) {
+        float zc;
+        const int j = rgbdgmm_reg_project(&p, dx[i], dy[i], dz[i], mm[i], &zc);
+        tg[i] = static_cast<rgbdgmm_u32>(j);
+        zb[i] = rgbdgmm_reg_float_bits(zc);
+    }
+}
+
+inline void RegistrationPasses::project_rows(const Registration& reg, const float* depth_mm, int y0, int y1)
+{
+    check_rows(reg, y0, y1, false, "project_rows");
+    const int w = reg.depth_width();
+    project_range(reg.params(), y0 * w, y1 * w, reg.dir_x().data(), reg.dir_y().data(), reg.dir_z().data(), depth_mm,
+                  target_.data(), zbits_.data());
+    // Plain unsigned minima and maxima, which vectorise: RGBDGMM_REG_NONE
+    // never lowers first, and NONE + 1 wraps to 0, which never raises end.
+    for (int y = y0; y < y1; ++y) {
+        const rgbdgmm_u32* t = target_.data() + static_cast<std::ptrdiff_t>(y) * w;
+        rgbdgmm_u32 first = RGBDGMM_REG_NONE;
+        rgbdgmm_u32 end = 0;
+        for (int x = 0; x < w; ++x) {
+            first = std::min(first, t[x]);
+            end = std::max(end, t[x] + 1u);
+        }
+        row_first_[static_cast<std::size_t>(y)] = first;
+        row_end_[static_cast<std::size_t>(y)] = end;
+    }
+}
+
+// The colour pixels [lo, lo + span) of the band that starts at colour row y0.
+// Samples landing elsewhere (another band, or nowhere: RGBDGMM_REG_NONE wraps
+// to >= span) go to the band's spare slot past the image instead of behind a
+// branch: holes and occlusions are irregular, and mispredictions would
+// dominate the loop.
+template <bool with_winner>
+inline void RegistrationPasses::nearest_band(int depth_width, int y0, rgbdgmm_u32 lo, rgbdgmm_u32 span)
+{
+    const rgbdgmm_u32* tg = target_.data();
+    const rgbdgmm_u32* zb = zbits_.data();
+    rgbdgmm_u32* zk = zkey_.data() + lo;
+    rgbdgmm_u32* wn = winner_.data() + lo;
+    const rgbdgmm_u32 spare = static_cast<rgbdgmm_u32>(spare_slot(y0)) - lo;
+    const std::size_t rows = row_first_.size();
+    for (std::size_t y = 0; y < rows; ++y) {
+        if (row_first_[y] >= lo + span || row_end_[y] <= lo) continue;  // no sample of this row lands here
+        const int i1 = static_cast<int>(y + 1) * depth_width;
+        for (int i = static_cast<int>(y) * depth_width; i < i1; ++i) {
+            const rgbdgmm_u32 t = tg[i] - lo;
+            const rgbdgmm_u32 j = t < span ? t : spare;
+            const rgbdgmm_u32 k = zk[j];
+            const bool take = zb[i] < k;
+            zk[j] = take ? zb[i] : k;
+            if constexpr (with_winner) {
+                const rgbdgmm_u32 v = wn[j];
+                wn[j] = take ? static_cast<rgbdgmm_u32>(i) : v;
+            }
+        }
+    }
+}
+
+inline void RegistrationPasses::nearest_rows(const Registration& reg, int y0, int y1, bool with_winner)
+{
+    check_rows(reg, y0, y1, true, "nearest_rows");
+    const rgbdgmm_u32 cw = static_cast<rgbdgmm_u32>(reg.colour_width());
+    const rgbdgmm_u32 lo = cw * static_cast<rgbdgmm_u32>(y0);
+    const rgbdgmm_u32 span = cw * static_cast<rgbdgmm_u32>(y1 - y0);
+    std::fill(zkey_.begin() + lo, zkey_.begin() + (lo + span), RGBDGMM_REG_NONE);
+    if (span == 0) return;  // an empty band owns no spare slot
+    if (with_winner)
+        nearest_band<true>(reg.depth_width(), y0, lo, span);
+    else
+        nearest_band<false>(reg.depth_width(), y0, lo, span);
+}
+
+// Pixels with a sample take it without branches (winner always holds a valid
+// depth index, so the gather is safe where its result is dropped); the empty
+// ones, listed on the way, go through rgbdgmm_reg_resolve itself, which fills
+// cracks.
+inline void RegistrationPasses::resolve_rows(const Registration& reg, const std::uint8_t* label, const float* margin,
+                                             float* out_depth_mm, std::uint8_t* out_label, float* out_margin, int y0,
+                                             int y1)
+{
+    check_rows(reg, y0, y1, true, "resolve_rows");
+    const rgbdgmm_reg_params p = reg.params();
+    const int w = p.colour_width;
+    const rgbdgmm_u32* zk = zkey_.data();
+    const rgbdgmm_u32* wn = winner_.data();
+    int* empty = empty_.data() + static_cast<std::ptrdiff_t>(y0) * w;
+    int n_empty = 0;
+    for (int j = y0 * w; j < y1 * w; ++j) {
+        const rgbdgmm_u32 k = zk[j];
+        const rgbdgmm_u32 src = wn[j];
+        const bool has = k != RGBDGMM_REG_NONE;
+        const std::uint8_t lab = label[src];
+        const float mar = margin[src];
+        out_depth_mm[j] = has ? rgbdgmm_reg_bits_float(k) : 0.0f;
+        out_label[j] = has ? lab : std::uint8_t(0);
+        out_margin[j] = has ? mar : -1.0f;
+        empty[n_empty] = j;
+        n_empty += has ? 0 : 1;
+    }
+    if (!reg.fills_cracks()) return;
+    for (int e = 0; e < n_empty; ++e)
+        rgbdgmm_reg_resolve(&p, empty[e] % w, empty[e] / w, 1, zk, wn, label, margin, out_depth_mm, out_label,
+                            out_margin);
+}
+
+// The same split as resolve_rows: a branch-free copy, then the crack fill for
+// the listed empty pixels.
+inline void RegistrationPasses::resolve_depth_rows(const Registration& reg, float* out_depth_mm, int y0, int y1)
+{
+    check_rows(reg, y0, y1, true, "resolve_depth_rows");
+    const rgbdgmm_reg_params p = reg.params();
+    const int w = p.colour_width;
+    const rgbdgmm_u32* zk = zkey_.data();
+    int* empty = empty_.data() + static_cast<std::ptrdiff_t>(y0) * w;
+    int n_empty = 0;
+    for (int j = y0 * w; j < y1 * w; ++j) {
+        const rgbdgmm_u32 k = zk[j];
+        const bool has = k != RGBDGMM_REG_NONE;
+        out_depth_mm[j] = has ? rgbdgmm_reg_bits_float(k) : 0.0f;
+        empty[n_empty] = j;
+        n_empty += has ? 0 : 1;
+    }
+    if (!reg.fills_cracks()) return;
+    for (int e = 0; e < n_empty; ++e) rgbdgmm_reg_resolve_depth(&p, empty[e] % w, empty[e] / w, 1, zk, out_depth_mm);
+}
 
 }  // namespace rgbdgmm

@@ -55,11 +55,6 @@
 #include <cstring>
 #endif
 
-/* The projection is small enough to inline everywhere, but GCC's size
- * heuristics sometimes keep it out of line, which costs a call per pixel and
- * blocks vectorisation of the host's loop. */
-#define RGBDGMM_REG_HOT RGBDGMM_HOT
-
 /* "No sample": initial value of zkey and winner, and the target of a depth
  * pixel that lands nowhere. Larger than the bits of any finite float. */
 #define RGBDGMM_REG_NONE 0xFFFFFFFFu
@@ -112,7 +107,7 @@ RGBDGMM_INLINE float rgbdgmm_reg_bits_float(rgbdgmm_u32 u)
  * [0, size) and for NaN. size <= 16384, so (float)size is exact. Written
  * without branches (and converting only in-range values) so loops over it
  * vectorise. */
-RGBDGMM_INLINE RGBDGMM_REG_HOT int rgbdgmm_reg_round_pixel(float u, int size)
+RGBDGMM_INLINE RGBDGMM_HOT int rgbdgmm_reg_round_pixel(float u, int size)
 {
     float s = u + 0.5f;
     int ok = (s >= 0.0f) & (s < (float)size);
@@ -124,10 +119,10 @@ RGBDGMM_INLINE RGBDGMM_REG_HOT int rgbdgmm_reg_round_pixel(float u, int size)
 }
 
 /* True when a depth reading is usable: positive and finite (0 = none). */
-RGBDGMM_INLINE RGBDGMM_REG_HOT int rgbdgmm_reg_has_depth(float z_mm) { return (z_mm > 0.0f) & (z_mm <= RGBDGMM_FLT_MAX); }
+RGBDGMM_INLINE RGBDGMM_HOT int rgbdgmm_reg_has_depth(float z_mm) { return (z_mm > 0.0f) & (z_mm <= RGBDGMM_FLT_MAX); }
 
 /* Brown-Conrady distortion of a normalised point, in the written order. */
-RGBDGMM_INLINE RGBDGMM_REG_HOT void rgbdgmm_reg_distort(const rgbdgmm_reg_params* p, float xn, float yn, float* xd, float* yd)
+RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_reg_distort(const rgbdgmm_reg_params* p, float xn, float yn, float* xd, float* yd)
 {
     float r2 = xn * xn + yn * yn;
     float radial = 1.0f + r2 * (p->k1 + r2 * (p->k2 + r2 * p->k3));
@@ -141,8 +136,8 @@ RGBDGMM_INLINE RGBDGMM_REG_HOT void rgbdgmm_reg_distort(const rgbdgmm_reg_params
  * no reading, or the sample falls behind the colour camera, outside its
  * field of view or outside the image. *zc_mm receives the sample's depth in
  * the colour camera. Branch-free. */
-RGBDGMM_INLINE RGBDGMM_REG_HOT int rgbdgmm_reg_project(const rgbdgmm_reg_params* p, float dx, float dy, float dz, float z_mm,
-                                       float* zc_mm)
+RGBDGMM_INLINE RGBDGMM_HOT int rgbdgmm_reg_project(const rgbdgmm_reg_params* p, float dx, float dy, float dz, float z_mm,
+                                                    float* zc_mm)
 {
     float xc = dx * z_mm + p->tx_mm;
     float yc = dy * z_mm + p->ty_mm;

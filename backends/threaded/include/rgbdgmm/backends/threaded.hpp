@@ -23,14 +23,16 @@
 //     (colour bands);
 //   raw-depth order: projection -> nearest -> resolve_depth + layout
 //     conversion + every stage of process() (colour bands).
-// The per-sample arithmetic is rgbdgmm_reg_project and the resolve/crack
-// fill rgbdgmm_reg_resolve(_depth), the very functions the OpenCL kernels
-// run. The scatter's minima are taken per colour band instead of with
-// rgbdgmm_atomic_min_u32: each band owns its colour pixels and visits the
-// samples landing there in ascending index, which leaves the bits of the
-// atomic scatter + claim (a minimum does not depend on order) without the
-// two locked compare-and-swaps per sample that made the atomic version
-// measure slower than the single-threaded host reference.
+// Each band runs the members of RegistrationPasses (registration.hpp), the
+// very loops of the scalar reference, which runs them as one band over all
+// rows. The per-sample arithmetic is rgbdgmm_reg_project and the
+// resolve/crack fill rgbdgmm_reg_resolve(_depth), the functions the OpenCL
+// kernels run. The scatter's minima are taken per colour band instead of
+// with rgbdgmm_atomic_min_u32: each band owns its colour pixels and visits
+// the samples landing there in ascending index, which leaves the bits of the
+// atomic scatter + claim (a minimum does not depend on order) with plain
+// loads and stores, where the atomic version pays two locked
+// compare-and-swaps per sample, contended wherever samples collide.
 #pragma once
 
 #include <algorithm>
@@ -215,8 +217,12 @@ struct ThreadedBackend {
                                  cut(reg.depth_height(), project_bands, k + 1));
                 }
             });
-            on_bands(reg.colour_height(), [&](int y0, int y1) { nearest_rows(reg, y0, y1, true); });
-            on_bands(reg.colour_height(), [&](int y0, int y1) { resolve_rows(reg, out, y0, y1); });
+            on_bands(reg.colour_height(), [&](int y0, int y1) { passes_.nearest_rows(reg, y0, y1, true); });
+            on_bands(reg.colour_height(), [&](int y0, int y1) {
+                passes_.resolve_rows(reg, out.depth_mask.data.data(), out.depth_margin.data.data(),
+                                     out.registered_depth_mm.data.data(), out.registered_depth_mask.data.data(),
+                                     out.registered_depth_margin.data.data(), y0, y1);
+            });
             fuse(in, out);
         }
         /// Raw-depth order (segmenter.hpp's engine contract): registers
@@ -226,11 +232,11 @@ struct ThreadedBackend {
             static_assert(P::has_depth, "ThreadedBackend::process_raw_registered: the policy has no depth stream");
             prepare(reg);
             on_bands(reg.depth_height(), [&](int y0, int y1) { project_rows(reg, in.depth, y0, y1); });
-            on_bands(reg.colour_height(), [&](int y0, int y1) { nearest_rows(reg, y0, y1, false); });
-            const ImageView depth = registered_view(reg);
-            const FrameInputs registered{in.colour, depth};
+            on_bands(reg.colour_height(), [&](int y0, int y1) { passes_.nearest_rows(reg, y0, y1, false); });
+            const FrameInputs registered{in.colour, registered_.view(width_, height_)};
             on_bands(reg.colour_height(), [&](int y0, int y1) {
-                resolve_depth_rows(reg, y0, y1);
+                passes_.resolve_depth_rows(reg, registered_.mm.data(), y0, y1);
+                registered_.store(y0 * width_, y1 * width_);
                 scalar::mixture_rows<P>(state_, registered, fp, out, y0, y1);
             });
             fuse(registered, out);
@@ -282,7 +288,7 @@ struct ThreadedBackend {
             pool_.run(bands, [&](int b) { f(cut(rows, bands, b), cut(rows, bands, b + 1)); });
         }
 
-        /// Scratch planes for a registration (kept while it stays the same).
+        /// Scratch planes for a registration (kept while its sizes stay the same).
         void prepare(const Registration& reg)
         {
             if (reg.is_identity())
@@ -291,188 +297,65 @@ struct ThreadedBackend {
             if (reg.colour_width() != width_ || reg.colour_height() != height_)
                 throw std::invalid_argument("rgbdgmm: ThreadedBackend: the registration's colour size does not match "
                                             "the engine's");
-            const std::size_t nd = reg.depth_pixels();
-            const std::size_t nc = reg.colour_pixels();
-            depth_mm_.resize(nd);
-            target_.resize(nd);
-            zbits_.resize(nd);
-            row_first_.resize(static_cast<std::size_t>(reg.depth_height()));
-            row_last_.resize(static_cast<std::size_t>(reg.depth_height()));
-            zkey_.resize(nc);
-            winner_.resize(nc, 0);  // always some depth index: see resolve_rows
-            registered_mm_.resize(nc);
-            empty_.resize(nc);
-            if constexpr (std::is_same_v<typename P::depth_layout, Depth16>)
-                registered16_.resize(nc);
-            else
-                registered32_.resize(nc);
+            passes_.prepare(reg);
+            registered_.resize(reg.colour_pixels());
         }
-        /// Pass 1's per-sample half on depth rows [y0, y1): the rows as
-        /// millimetres, then rgbdgmm_reg_project for each pixel into target
-        /// (RGBDGMM_REG_NONE where it lands nowhere) and zbits, in blocks
-        /// without branches (which the compiler vectorises), and for each row
-        /// the range of colour indices its samples reach.
+        /// Depth rows [y0, y1) of the frame as millimetres, then pass 1's
+        /// projection of those rows.
         void project_rows(const Registration& reg, const ImageView& depth, int y0, int y1)
         {
             const int w = reg.depth_width();
-            float* mm = depth_mm_.data();
+            float* mm = passes_.depth_mm();
             for (int y = y0; y < y1; ++y)
                 for (int x = 0; x < w; ++x) {
                     float v;
                     mm[y * w + x] = load_depth_mm<typename P::depth_layout>(depth, x, y, &v) ? v : 0.0f;
                 }
-            project_range(reg.params(), y0 * w, y1 * w, reg.dir_x().data(), reg.dir_y().data(), reg.dir_z().data(), mm,
-                          target_.data(), zbits_.data());
-            for (int y = y0; y < y1; ++y) {
-                const rgbdgmm_u32* t = target_.data() + static_cast<std::ptrdiff_t>(y) * w;
-                rgbdgmm_u32 first = RGBDGMM_REG_NONE;
-                rgbdgmm_u32 last = 0;
-                for (int x = 0; x < w; ++x) {
-                    first = std::min(first, t[x]);
-                    last = std::max(last, t[x] == RGBDGMM_REG_NONE ? 0u : t[x]);
-                }
-                row_first_[static_cast<std::size_t>(y)] = first;
-                row_last_[static_cast<std::size_t>(y)] = last;
-            }
+            passes_.project_rows(reg, mm, y0, y1);
         }
-        /// rgbdgmm_reg_project for depth pixels [i0, i1): blocks of a fixed
-        /// count, no branches, unaliased pointers, so that it vectorises.
-        static void project_range(const rgbdgmm_reg_params& params, int i0, int i1, const float* __restrict dx,
-                                  const float* __restrict dy, const float* __restrict dz, const float* __restrict mm,
-                                  rgbdgmm_u32* __restrict tg, rgbdgmm_u32* __restrict zb)
-        {
-            const rgbdgmm_reg_params p = params;
-            constexpr int block = 16;
-            int i = i0;
-            for (; i + block <= i1; i += block)
-                for (int k = 0; k < block; ++k) {
-                    float zc;
-                    const int j = rgbdgmm_reg_project(&p, dx[i + k], dy[i + k], dz[i + k], mm[i + k], &zc);
-                    tg[i + k] = static_cast<rgbdgmm_u32>(j);  // -1 -> RGBDGMM_REG_NONE
-                    zb[i + k] = rgbdgmm_reg_float_bits(zc);
-                }
-            for (; i < i1; ++i) {
-                float zc;
-                const int j = rgbdgmm_reg_project(&p, dx[i], dy[i], dz[i], mm[i], &zc);
-                tg[i] = static_cast<rgbdgmm_u32>(j);
-                zb[i] = rgbdgmm_reg_float_bits(zc);
-            }
-        }
-        /// Pass 1's minima (and pass 2's, with_winner) for the colour pixels
-        /// of rows [y0, y1), which this band alone writes: every depth pixel
-        /// landing there, in ascending index, lowers zkey when strictly
-        /// nearer and then names itself the winner. That is the minimum key
-        /// and, among equal keys, the smallest index: exactly what the
-        /// atomic scatter and claim of kernel/registration.h leave, in any
-        /// order (the host reference fuses them the same way), without
-        /// atomics, since no two bands share a colour pixel.
-        void nearest_rows(const Registration& reg, int y0, int y1, bool with_winner)
-        {
-            const rgbdgmm_u32 cw = static_cast<rgbdgmm_u32>(reg.colour_width());
-            const rgbdgmm_u32 lo = cw * static_cast<rgbdgmm_u32>(y0);
-            const rgbdgmm_u32 span = cw * static_cast<rgbdgmm_u32>(y1 - y0);
-            std::fill(zkey_.begin() + lo, zkey_.begin() + (lo + span), RGBDGMM_REG_NONE);
-            const rgbdgmm_u32* tg = target_.data();
-            const rgbdgmm_u32* zb = zbits_.data();
-            rgbdgmm_u32* zk = zkey_.data();
-            rgbdgmm_u32* wn = winner_.data();
-            const int w = reg.depth_width();
-            for (int y = 0; y < reg.depth_height(); ++y) {
-                const std::size_t r = static_cast<std::size_t>(y);
-                if (row_first_[r] >= lo + span || row_last_[r] < lo) continue;  // no sample of this row lands here
-                for (int i = y * w; i < (y + 1) * w; ++i) {
-                    const rgbdgmm_u32 j = tg[i] - lo;  // NONE and other bands wrap to >= span
-                    if (j >= span) continue;
-                    if (zb[i] < zk[lo + j]) {
-                        zk[lo + j] = zb[i];
-                        if (with_winner) wn[lo + j] = static_cast<rgbdgmm_u32>(i);
-                    }
-                }
-            }
-        }
-        /// Pass 3 on colour rows [y0, y1): the registered depth, label and
-        /// margin, as rgbdgmm_reg_resolve gives them. Pixels with a sample
-        /// take it without branches (winner always holds a valid depth index,
-        /// so the gather is safe where its result is dropped); the empty ones,
-        /// listed on the way, go through rgbdgmm_reg_resolve itself (crack fill).
-        void resolve_rows(const Registration& reg, Result& out, int y0, int y1)
-        {
-            const rgbdgmm_reg_params p = reg.params();
-            const int w = p.colour_width;
-            const rgbdgmm_u32* zk = zkey_.data();
-            const rgbdgmm_u32* wn = winner_.data();
-            const std::uint8_t* label = out.depth_mask.data.data();
-            const float* margin = out.depth_margin.data.data();
-            float* out_mm = out.registered_depth_mm.data.data();
-            std::uint8_t* out_label = out.registered_depth_mask.data.data();
-            float* out_margin = out.registered_depth_margin.data.data();
-            int* empty = empty_.data() + static_cast<std::ptrdiff_t>(y0) * w;
-            int n_empty = 0;
-            for (int j = y0 * w; j < y1 * w; ++j) {
-                const rgbdgmm_u32 k = zk[j];
-                const rgbdgmm_u32 src = wn[j];
-                const bool has = k != RGBDGMM_REG_NONE;
-                const std::uint8_t lab = label[src];
-                const float mar = margin[src];
-                out_mm[j] = has ? rgbdgmm_reg_bits_float(k) : 0.0f;
-                out_label[j] = has ? lab : std::uint8_t(0);
-                out_margin[j] = has ? mar : -1.0f;
-                empty[n_empty] = j;
-                n_empty += has ? 0 : 1;
-            }
-            if (!reg.fills_cracks()) return;
-            for (int e = 0; e < n_empty; ++e)
-                rgbdgmm_reg_resolve(&p, empty[e] % w, empty[e] / w, 1, zk, wn, label, margin, out_mm, out_label, out_margin);
-        }
-        /// Pass 3 without labels on colour rows [y0, y1) (the same split as
-        /// resolve_rows), then those rows in the policy's depth layout, as
-        /// Segmenter::register_raw_depth converts them.
-        void resolve_depth_rows(const Registration& reg, int y0, int y1)
-        {
-            const rgbdgmm_reg_params p = reg.params();
-            const int w = p.colour_width;
-            const rgbdgmm_u32* zk = zkey_.data();
-            float* out_mm = registered_mm_.data();
-            int* empty = empty_.data() + static_cast<std::ptrdiff_t>(y0) * w;
-            int n_empty = 0;
-            for (int j = y0 * w; j < y1 * w; ++j) {
-                const rgbdgmm_u32 k = zk[j];
-                const bool has = k != RGBDGMM_REG_NONE;
-                out_mm[j] = has ? rgbdgmm_reg_bits_float(k) : 0.0f;
-                empty[n_empty] = j;
-                n_empty += has ? 0 : 1;
-            }
-            if (reg.fills_cracks())
-                for (int e = 0; e < n_empty; ++e) rgbdgmm_reg_resolve_depth(&p, empty[e] % w, empty[e] / w, 1, zk, out_mm);
-            for (int j = y0 * w; j < y1 * w; ++j) {
+
+        /// The registered raw depth in the policy's depth layout, converted
+        /// from millimetres as Segmenter::register_raw_depth converts it: the
+        /// one place the engine depends on the layout's storage.
+        struct RegisteredDepth {
+            std::vector<float> mm;
+            std::vector<std::uint16_t> depth16;
+            std::vector<float> metres32;
+            void resize(std::size_t n)
+            {
+                mm.resize(n);
                 if constexpr (std::is_same_v<typename P::depth_layout, Depth16>)
-                    registered16_[static_cast<std::size_t>(j)] = static_cast<std::uint16_t>(rgbdgmm_round_clamp(out_mm[j], 0, 65535));
+                    depth16.resize(n);
                 else
-                    registered32_[static_cast<std::size_t>(j)] = out_mm[j] * 0.001f;
+                    metres32.resize(n);
             }
-        }
-        ImageView registered_view(const Registration& reg) const
-        {
-            if constexpr (std::is_same_v<typename P::depth_layout, Depth16>)
-                return ImageView::depth16(registered16_.data(), reg.colour_width(), reg.colour_height());
-            else
-                return ImageView::depth32f(registered32_.data(), reg.colour_width(), reg.colour_height());
-        }
+            /// Converts elements [j0, j1) of mm.
+            void store(int j0, int j1)
+            {
+                for (int j = j0; j < j1; ++j) {
+                    const std::size_t i = static_cast<std::size_t>(j);
+                    if constexpr (std::is_same_v<typename P::depth_layout, Depth16>)
+                        depth16[i] = static_cast<std::uint16_t>(rgbdgmm_round_clamp(mm[i], 0, 65535));
+                    else
+                        metres32[i] = mm[i] * 0.001f;
+                }
+            }
+            ImageView view(int width, int height) const
+            {
+                if constexpr (std::is_same_v<typename P::depth_layout, Depth16>)
+                    return ImageView::depth16(depth16.data(), width, height);
+                else
+                    return ImageView::depth32f(metres32.data(), width, height);
+            }
+        };
 
         State state_;
         int width_;
         int height_;
         Options options_;
         threaded::WorkerPool pool_;
-        // Registration scratch: depth grid, then colour grid.
-        std::vector<float> depth_mm_;
-        std::vector<rgbdgmm_u32> target_, zbits_;
-        std::vector<rgbdgmm_u32> row_first_, row_last_;  // per depth row: the colour indices its samples reach
-        std::vector<rgbdgmm_u32> zkey_, winner_;
-        std::vector<int> empty_;
-        std::vector<float> registered_mm_;
-        std::vector<std::uint16_t> registered16_;
-        std::vector<float> registered32_;
+        RegistrationPasses passes_;    // registration scratch
+        RegisteredDepth registered_;  // raw-depth order: the registered frame
     };
 };
 
