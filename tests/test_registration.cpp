@@ -1,8 +1,8 @@
 // Depth-to-colour registration: geometry with answers known independently
 // of the code under test (hand-computed pixels, a plane's predictable shift),
 // occlusion resolved identically whatever the processing order, dropped
-// samples, the identity mapping, crack fill, the distortion round trip, and
-// the cost of a 640x480 frame.
+// samples, the identity mapping, crack fill, the distortion round trip, the
+// passes on any cut into row bands, and the cost of a 640x480 frame.
 #include <doctest/doctest.h>
 
 #include <rgbdgmm/calibration.hpp>
@@ -102,6 +102,48 @@ Out run_kernels(const Registration& r, const Frame& f, const std::vector<int>& d
     for (int j : colour_order)
         rgbdgmm_reg_resolve(&p, j % p.colour_width, j / p.colour_width, fill ? 1 : 0, zkey.data(), winner.data(),
                             f.label.data(), f.margin.data(), o.depth.data(), o.label.data(), o.margin.data());
+    return o;
+}
+
+// Band boundaries for `rows` rows: 0, then `bands` - 1 random cuts (repeats
+// make empty bands), then rows.
+std::vector<int> random_cuts(int rows, int bands, unsigned seed)
+{
+    std::mt19937 g(seed);
+    std::uniform_int_distribution<int> row(0, rows);
+    std::vector<int> cuts{0, rows};
+    for (int b = 1; b < bands; ++b) cuts.push_back(row(g));
+    std::sort(cuts.begin(), cuts.end());
+    return cuts;
+}
+
+std::vector<int> every_row(int rows)
+{
+    std::vector<int> cuts(std::size_t(rows) + 1);
+    std::iota(cuts.begin(), cuts.end(), 0);
+    return cuts;
+}
+
+// The passes as a threaded backend runs them: each pass on the bands between
+// the cuts (depth rows for the projection, colour rows for the rest), the
+// bands last to first, one pass after the other. depth_only: register_depth's
+// passes, whose result is in Out::depth alone.
+Out run_bands(const Registration& r, const Frame& f, const std::vector<int>& depth_cuts,
+              const std::vector<int>& colour_cuts, bool depth_only, rgbdgmm::RegistrationPasses& p)
+{
+    p.prepare(r);
+    for (std::size_t b = depth_cuts.size() - 1; b-- > 0;)
+        p.project_rows(r, f.depth.data(), depth_cuts[b], depth_cuts[b + 1]);
+    for (std::size_t b = colour_cuts.size() - 1; b-- > 0;)
+        p.nearest_rows(r, colour_cuts[b], colour_cuts[b + 1], !depth_only);
+    Out o(r.colour_pixels());
+    for (std::size_t b = colour_cuts.size() - 1; b-- > 0;) {
+        if (depth_only)
+            p.resolve_depth_rows(r, o.depth.data(), colour_cuts[b], colour_cuts[b + 1]);
+        else
+            p.resolve_rows(r, f.label.data(), f.margin.data(), o.depth.data(), o.label.data(), o.margin.data(),
+                           colour_cuts[b], colour_cuts[b + 1]);
+    }
     return o;
 }
 
@@ -593,6 +635,54 @@ TEST_CASE("Kinect v1 default: a room registers, and what a frame costs")
     MESSAGE("registration 640x480, Kinect v1, crack fill on, 1 thread: run() " << ms_full
                                                                                 << " ms/frame, register_depth() "
                                                                                 << ms_depth << " ms/frame");
+}
+
+TEST_CASE("the passes on any cut into bands give the reference's bytes")
+{
+    // The Kinect's mapping (rows bend and overlap, so a depth row reaches
+    // several colour bands) and a 2x magnification (every colour row gets
+    // samples from several depth rows, cracks to fill), crack fill on and off.
+    const Intrinsics d = pinhole(160, 120, 100.0, 79.5, 59.5);
+    const Intrinsics c = pinhole(320, 240, 200.0, 159.5, 119.5);
+    const Calibration magnified = make(d, c, Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.03, 0.01, 0.0));
+    for (const Calibration& k : {rgbdgmm::kinect_v1_calibration(), magnified})
+        for (bool fill : {true, false}) {
+            RegistrationOptions o;
+            o.fill_cracks = fill;
+            Registration r(k, o);
+            const Frame f = room(k.depth.width, k.depth.height, 21);
+            const Out whole = run(r, f);
+            std::vector<float> whole_depth(r.colour_pixels());
+            r.register_depth(f.depth.data(), whole_depth.data());
+            const int dh = r.depth_height(), ch = r.colour_height();
+            const std::vector<std::vector<int>> depth_cuts{{0, dh}, every_row(dh), random_cuts(dh, 7, 1),
+                                                           random_cuts(dh, 40, 2)};
+            const std::vector<std::vector<int>> colour_cuts{{0, ch}, random_cuts(ch, 3, 3), every_row(ch),
+                                                            random_cuts(ch, 40, 4)};
+            rgbdgmm::RegistrationPasses p;
+            for (std::size_t a = 0; a < depth_cuts.size(); ++a) {
+                INFO("calibration " << k.colour.width << "x" << k.colour.height << ", fill " << fill << ", cuts " << a);
+                const Out banded = run_bands(r, f, depth_cuts[a], colour_cuts[a], false, p);
+                CHECK(same_bytes(banded, whole));
+                const std::size_t nc = r.colour_pixels();
+                CHECK(std::memcmp(p.zkey(), r.zkey(), nc * sizeof(rgbdgmm_u32)) == 0);
+                CHECK(same_bytes(run_bands(r, f, depth_cuts[a], colour_cuts[a], true, p).depth, whole_depth));
+            }
+        }
+
+    // Rows outside the grid, and planes never sized, are refused.
+    const Registration r(magnified);
+    const Frame f(160, 120);
+    rgbdgmm::RegistrationPasses unprepared;
+    CHECK_THROWS_AS(unprepared.project_rows(r, f.depth.data(), 0, 1), std::invalid_argument);
+    rgbdgmm::RegistrationPasses p;
+    p.prepare(r);
+    CHECK_THROWS_AS(p.project_rows(r, f.depth.data(), 0, 121), std::invalid_argument);
+    CHECK_THROWS_AS(p.nearest_rows(r, 5, 4, true), std::invalid_argument);
+    CHECK_THROWS_AS(p.nearest_rows(r, -1, 4, true), std::invalid_argument);
+    Out o(r.colour_pixels());
+    CHECK_THROWS_AS(p.resolve_depth_rows(r, o.depth.data(), 0, 241), std::invalid_argument);
+    CHECK_NOTHROW(p.resolve_depth_rows(r, o.depth.data(), 0, 240));
 }
 
 TEST_CASE("16-bit depth uses depth_unit_mm, and bad input is refused")

@@ -190,13 +190,16 @@ public:
     const rgbdgmm_u32* winner() const { return winner_.data(); }
 
 private:
+    bool sized_for(const Registration& reg) const;
     void check_rows(const Registration& reg, int y0, int y1, bool colour_grid, const char* pass) const;
     template <bool with_winner>
     void nearest_band(int depth_width, int y0, rgbdgmm_u32 lo, rgbdgmm_u32 span);
     /// zkey and winner have one spare slot per colour row past the image: the
     /// band starting at row y0 sends the samples it does not own there, so
-    /// no two bands write one slot.
-    std::size_t spare_slot(int y0) const { return row_spare_ + static_cast<std::size_t>(y0); }
+    /// no two bands write one slot; a cache line apart, so that bands on
+    /// different threads do not contend for one line either.
+    static constexpr std::size_t spare_stride = 64 / sizeof(rgbdgmm_u32);
+    std::size_t spare_slot(int y0) const { return row_spare_ + spare_stride * static_cast<std::size_t>(y0); }
     static void project_range(const rgbdgmm_reg_params& params, int i0, int i1, const float* __restrict dx,
                               const float* __restrict dy, const float* __restrict dz, const float* __restrict mm,
                               rgbdgmm_u32* __restrict tg, rgbdgmm_u32* __restrict zb);
@@ -407,10 +410,10 @@ private:
 
 inline void RegistrationPasses::prepare(const Registration& reg)
 {
+    if (sized_for(reg)) return;
     const std::size_t nd = reg.depth_pixels(), nc = reg.colour_pixels();
     const std::size_t rows = static_cast<std::size_t>(reg.depth_height());
-    const std::size_t slots = nc + static_cast<std::size_t>(reg.colour_height());
-    if (target_.size() == nd && row_spare_ == nc && zkey_.size() == slots && row_first_.size() == rows) return;
+    const std::size_t slots = nc + spare_stride * static_cast<std::size_t>(reg.colour_height());
     depth_mm_.assign(nd, 0.0f);
     target_.assign(nd, RGBDGMM_REG_NONE);
     zbits_.assign(nd, RGBDGMM_REG_NONE);
@@ -424,6 +427,13 @@ inline void RegistrationPasses::prepare(const Registration& reg)
     empty_.assign(nc, 0);
 }
 
+inline bool RegistrationPasses::sized_for(const Registration& reg) const
+{
+    const std::size_t nc = reg.colour_pixels();
+    return target_.size() == reg.depth_pixels() && row_first_.size() == std::size_t(reg.depth_height()) &&
+           row_spare_ == nc && zkey_.size() == nc + spare_stride * std::size_t(reg.colour_height());
+}
+
 inline void RegistrationPasses::check_rows(const Registration& reg, int y0, int y1, bool colour_grid,
                                            const char* pass) const
 {
@@ -432,7 +442,7 @@ inline void RegistrationPasses::check_rows(const Registration& reg, int y0, int 
         throw std::invalid_argument(std::string("rgbdgmm::RegistrationPasses::") + pass + ": rows [" +
                                     std::to_string(y0) + ", " + std::to_string(y1) + "), expected 0 <= y0 <= y1 <= " +
                                     std::to_string(rows));
-    if (target_.size() != reg.depth_pixels() || row_spare_ != reg.colour_pixels())
+    if (!sized_for(reg))
         throw std::invalid_argument(std::string("rgbdgmm::RegistrationPasses::") + pass +
                                     ": the planes are not sized for this registration; call prepare(reg) first");
 }
