@@ -182,6 +182,19 @@ if(RGBDGMM_BUILD_EXAMPLES AND TARGET rgbdgmm::opencv)
     add_dependencies(test_tool rgbdgmm)
 endif()
 rgbdgmm_add_test(fusion_policies test_fusion_policies.cpp LIBS rgbdgmm::threaded)
+# RGBDGMM_FUSION_RULE refuses constants that are not names of float or int constants.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    foreach(case IN ITEMS 1 2)
+        set(expected "the first argument must list the constants the body reads by name")
+        if(case EQUAL 2)
+            set(expected "the listed constants must be float or int constant expressions")
+        endif()
+        add_test(NAME fusion_rule_refused_constants_${case} COMMAND ${CMAKE_COMMAND}
+            -DCOMPILER=${CMAKE_CXX_COMPILER} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/compile/fusion_rule_constants.cpp
+            "-DINCLUDES=${PROJECT_SOURCE_DIR}/include" -DFLAGS=-DCASE=${case} "-DEXPECTED=${expected}"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/compile/expect_error.cmake)
+    endforeach()
+endif()
 rgbdgmm_add_test(robustness_state test_robustness_state.cpp)
 # Deterministic mutation fuzzing of the readers (seeds in fuzz/corpus/<target>/).
 rgbdgmm_add_test(fuzz_state test_fuzz_state.cpp)

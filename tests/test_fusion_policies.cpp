@@ -1,13 +1,18 @@
 // The fusion policies of rgbdgmm/fusion.hpp: each rule's decisions on
-// hand-made inputs, the per-pixel state they leave, their OpenCL source text,
-// equality across the CPU backends, and an accuracy check on two short
-// built-in scenes: margin must beat List 1 on both camouflage presets, and
-// chroma keep the boards that depth cannot resolve.
+// hand-made inputs, the per-pixel state they leave, their kernel text (and
+// how RGBDGMM_FUSION_RULE writes it), equality across the CPU backends, and
+// an accuracy check on two short built-in scenes: margin must beat List 1
+// on both camouflage presets, and chroma keep the boards that depth cannot
+// resolve.
 #include <doctest/doctest.h>
 
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "rgbdgmm/backends/threaded.hpp"
@@ -40,6 +45,15 @@ rgbdgmm_fusion_input no_reading(int colour, float colour_margin)
     in.depth = 0;
     in.depth_mm = 0.0f;
     return in;
+}
+
+// The value a rule's kernel text gives the float constant `name`.
+float kernel_float(const std::string& src, const std::string& name)
+{
+    const std::string decl = "const float " + name + " = ";
+    const std::size_t at = src.find(decl);
+    REQUIRE_MESSAGE(at != std::string::npos, decl << " not in:\n" << src);
+    return std::strtof(src.c_str() + at + decl.size(), nullptr);
 }
 
 template <class Rule>
@@ -149,11 +163,15 @@ TEST_CASE("ChromaFusion: depth vetoes only what a change of light explains")
     CHECK(R::fuse(&in, &st) == 0);
     CHECK(st.counter == 0);
     CHECK(st.output == 0);
-    // The OpenCL text: its definition and exactly these thresholds.
+    // The kernel text: its body and exactly these thresholds.
     const std::string src = R::kernel_source();
-    CHECK(src.find("RGBDGMM_INLINE int rgbdgmm_fuse_chroma(") != std::string::npos);
-    CHECK(src.find("(16.0f / 16.0f), (8.0f / 16.0f), (64.0f / 16.0f), (8.0f / 16.0f), (32.0f / 1024.0f), "
-                   "(102.0f / 1024.0f))") != std::string::npos);
+    CHECK(src.find("const int relit = in->colour_only_share > relight_share;") != std::string::npos);
+    CHECK(kernel_float(src, "depth_foreground") == 1.0f);
+    CHECK(kernel_float(src, "depth_veto") == 0.5f);
+    CHECK(kernel_float(src, "colour_alone") == 4.0f);
+    CHECK(kernel_float(src, "chroma_min") == 0.5f);
+    CHECK(kernel_float(src, "hue_min") == 32.0f / 1024.0f);
+    CHECK(kernel_float(src, "relight_share") == 102.0f / 1024.0f);
     CHECK(std::string(R::name) == "chroma");
 }
 
@@ -198,18 +216,55 @@ TEST_CASE("Fusion rules give OpenCL their own definition and exact thresholds")
 {
     const std::string veto = rgbdgmm::DepthVeto::kernel_source();
     const std::string margin = rgbdgmm::MarginFusion::kernel_source();
-    for (const std::string* s : {&veto, &margin}) {
-        CHECK(s->find("RGBDGMM_INLINE int rgbdgmm_fuse_margin(") != std::string::npos);
-        CHECK(s->find("#define RGBDGMM_FUSE(in, state) rgbdgmm_fuse_margin((in), (state), ") != std::string::npos);
+    const std::string list1 = rgbdgmm::Hysteresis<5>::kernel_source();
+    for (const std::string* s : {&veto, &margin, &list1}) {
+        CHECK(s->find("RGBDGMM_INLINE int rgbdgmm_fusion_rule(const rgbdgmm_fusion_input* in, "
+                      "rgbdgmm_fusion_state* state)") != std::string::npos);
+        CHECK(s->find("#define RGBDGMM_FUSE(in, state) rgbdgmm_fusion_rule((in), (state))") != std::string::npos);
         CHECK(s->find("static inline") == std::string::npos);  // the dialect's macro, not its C++ expansion
         CHECK(s->find("std::") == std::string::npos);
     }
-    CHECK(veto.find("1.000000f, 0.500000f, 0.000000f)") != std::string::npos);
-    CHECK(margin.find("1.000000f, 0.500000f, 4.000000f)") != std::string::npos);
+    CHECK(margin.find("out = in->colour && !(in->colour_margin < colour_alone);") != std::string::npos);
+    CHECK(kernel_float(veto, "depth_foreground") == 1.0f);
+    CHECK(kernel_float(veto, "depth_veto") == 0.5f);
+    CHECK(kernel_float(veto, "colour_alone") == 0.0f);
+    CHECK(kernel_float(margin, "colour_alone") == 4.0f);
+    CHECK(list1.find("const int K = 5;\n    return rgbdgmm_fuse_list1(in, state, K);") != std::string::npos);
     CHECK(rgbdgmm::MarginFusion::depth_veto == 0.5f);
     CHECK(rgbdgmm::MarginFusion::colour_alone == 4.0f);
     CHECK(std::string(rgbdgmm::DepthVeto::name) == "veto");
     CHECK(std::string(rgbdgmm::MarginFusion::name) == "margin");
+}
+
+TEST_CASE("RGBDGMM_FUSION_RULE: constants by name, floats with their exact bits")
+{
+    using rgbdgmm::detail::fusion_constant_names;
+    static_assert(fusion_constant_names("()") == 0);
+    static_assert(fusion_constant_names("(K)") == 1);
+    static_assert(fusion_constant_names("( a , b_2,_c )") == 3);
+    static_assert(fusion_constant_names("(a b)") == -1);
+    static_assert(fusion_constant_names("(a + 1)") == -1);
+    static_assert(fusion_constant_names("(2a)") == -1);
+    static_assert(fusion_constant_names("(a,)") == -1);
+    static_assert(fusion_constant_names("a") == -1);
+    static_assert(fusion_constant_names("(a) b") == -1);
+    static_assert(fusion_constant_names("(in)") == -1);
+    static_assert(fusion_constant_names("(a, state)") == -1);
+    std::string_view names[2];
+    CHECK(fusion_constant_names("(depth_veto, K)", names) == 2);
+    CHECK(names[0] == "depth_veto");
+    CHECK(names[1] == "K");
+    // Any finite float, not only sixteenths: the literal has its bits.
+    for (const float v : {0.1f, -2.7f, 1.0e-40f, RGBDGMM_FLT_MAX, -0.0f, 3.0f}) {
+        CAPTURE(v);
+        const std::string text = rgbdgmm::detail::fusion_float_literal(v, "v");
+        REQUIRE(text.back() == 'f');
+        const float back = std::strtof(text.c_str(), nullptr);
+        CHECK(std::memcmp(&back, &v, sizeof v) == 0);
+    }
+    CHECK_THROWS_WITH_AS(rgbdgmm::detail::fusion_float_literal(std::nanf(""), "threshold"),
+                         doctest::Contains("`threshold` is not finite"), std::invalid_argument);
+    CHECK_THROWS_AS(rgbdgmm::detail::fusion_float_literal(HUGE_VALF, "threshold"), std::invalid_argument);
 }
 
 namespace {

@@ -3,59 +3,62 @@
 //   using P = rgbdgmm::Policy<rgbdgmm::Mixtures<5>, rgbdgmm::ColourBgr8,
 //                             rgbdgmm::Depth16, rgbdgmm::MarginFusion>;
 //
-// Each type is what a user's own rule would be (policy.hpp): a static `name`,
-// a static `fuse` written in the kernel dialect, and `kernel_source()` giving
-// the same rule's text to backends that compile it. The rules themselves live
-// in kernel/fusion_*.h.
+// Each is written as any user's rule is (policy.hpp): a static `name`, its
+// traits, and its decision written once with RGBDGMM_FUSION_RULE
+// (fusion_rule.hpp), which gives every backend the same rule - `fuse` for
+// the CPU backends, `kernel_source()` for OpenCL - with the thresholds of
+// each instantiation.
 //
-//   DepthVeto     ("veto")   kernel/fusion_margin.h with colour alone counting
-//                            fully where depth has no reading.
+//   DepthVeto     ("veto")   MarginRule with colour alone counting fully
+//                            where depth has no reading.
 //   MarginFusion  ("margin") the same, but without a depth reading colour must
 //                            claim foreground with margin >= 4 (twice its
 //                            threshold distance).
-//   ChromaFusion  ("chroma") kernel/fusion_chroma.h: depth vetoes only what a
-//                            change of light explains, so objects that depth
-//                            cannot resolve still show; the tool's default
+//   ChromaFusion  ("chroma") ChromaRule: depth vetoes only what a change of
+//                            light explains, so objects that depth cannot
+//                            resolve still show; the tool's default
 //                            (README, "Fusion policies").
 #pragma once
 
-#include <string>
-
+#include "fusion_rule.hpp"
 #include "kernel/fusion.h"
-#include "kernel/fusion_chroma.h"
-#include "kernel/fusion_margin.h"
 #include "policy.hpp"
-
-/// The text of a kernel-dialect definition, unexpanded, as a string literal.
-#define RGBDGMM_FUSION_STRINGIFY(...) #__VA_ARGS__
 
 namespace rgbdgmm {
 
-namespace detail {
-/// kernel/fusion_margin.h's function as source text, for OpenCL.
-inline std::string fusion_margin_source()
-{
-    return std::string(RGBDGMM_FUSION_MARGIN_TEXT(RGBDGMM_FUSION_STRINGIFY)) + "\n";
-}
-/// kernel/fusion_chroma.h's function as source text, for OpenCL.
-inline std::string fusion_chroma_source()
-{
-    return std::string(RGBDGMM_FUSION_CHROMA_TEXT(RGBDGMM_FUSION_STRINGIFY)) + "\n";
-}
-/// num / den as an OpenCL C float expression; with den a power of two the
-/// quotient is exact, so it has the same bits as the host's constant.
-inline std::string fraction_literal(int num, int den)
-{
-    return "(" + std::to_string(num) + ".0f / " + std::to_string(den) + ".0f)";
-}
-}  // namespace detail
-
-/// The margin rule with its three thresholds fixed (kernel/fusion_margin.h):
-/// depth margin >= DepthForeground -> foreground; < DepthVeto ->
-/// background; otherwise, or with no depth reading, colour, which without a
-/// reading must have a margin >= ColourAlone. The thresholds are given as
-/// sixteenths (Tb = 16 makes a sixteenth of a margin one variance:
-/// D^2 / var = 16 * margin), so the type stays a plain compile-time constant.
+/// Fusion by the mixtures' margins: depth speaks where it is sure, colour
+/// everywhere else.
+///
+/// List 1 keeps a pixel's state through any one-directional disagreement, so
+/// it cannot tell a light switch (colour alone says foreground, depth sees
+/// the background it always saw) from a person in colour camouflage (depth
+/// alone says foreground). This rule reads how far each observation lies
+/// from its background instead of the two binary masks:
+///
+///   no depth reading here          -> colour decides, but only a colour claim
+///                                     of margin >= colour_alone counts
+///   depth margin >= depth_foreground
+///     (or no depth background yet) -> foreground: a clear depth foreground
+///                                     wins over colour camouflage
+///   depth margin <  depth_veto     -> background: depth clearly matches its
+///                                     background and vetoes colour-only
+///                                     shadows and illumination changes
+///   otherwise                      -> colour decides: depth lies within its
+///                                     noise of the background, too close to
+///                                     say (an object brushing a wall)
+///
+/// The depth margin is D^2 / (Tb var) to the nearest background mode, and
+/// the depth mixture never lets a mode's variance fall below the sensor's
+/// own (sigma_z = noise_coeff z^2, kernel/mixture.h): it is already measured
+/// in units of the depth noise at that pixel's distance. So depth_veto = 0.5
+/// with Tb = 16 vetoes where the reading is within sqrt(8) = 2.8 sigma of the
+/// background, and leaves the band from 2.8 to 4 sigma to colour.
+///
+/// The thresholds are given as sixteenths (Tb = 16 makes a sixteenth of a
+/// margin one variance: D^2 / var = 16 * margin), so the type stays a plain
+/// compile-time constant. The rule keeps no memory: it stores its output
+/// and a zero counter, so the per-pixel state stays valid for any other rule
+/// that takes over.
 template <int DepthForeground16, int DepthVeto16, int ColourAlone16>
 struct MarginRule {
     static_assert(DepthVeto16 >= 0 && DepthVeto16 <= DepthForeground16,
@@ -67,21 +70,20 @@ struct MarginRule {
     static constexpr int counter_limit = 0;  // no memory: the counter stays 0
     static constexpr bool uses_frame_context = false;
 
-    static int fuse(const rgbdgmm_fusion_input* in, rgbdgmm_fusion_state* state)
-    {
-        return rgbdgmm_fuse_margin(in, state, depth_foreground, depth_veto, colour_alone);
-    }
-    /// The rule's definition and a call with these thresholds. A sixteenth has
-    /// at most four decimals, so the printed literals are exact: the same
-    /// float bits as here.
-    static std::string kernel_source()
-    {
-        return detail::fusion_margin_source() + "#define RGBDGMM_FUSE(in, state) rgbdgmm_fuse_margin((in), (state), " +
-               literal(DepthForeground16) + ", " + literal(DepthVeto16) + ", " + literal(ColourAlone16) + ")\n";
-    }
-
-private:
-    static std::string literal(int sixteenths) { return std::to_string(static_cast<double>(sixteenths) / 16.0) + "f"; }
+    RGBDGMM_FUSION_RULE((depth_foreground, depth_veto, colour_alone),
+        int out;
+        if (!in->depth_valid)
+            out = in->colour && !(in->colour_margin < colour_alone);
+        else if (!(in->depth_margin < depth_foreground))
+            out = 1;
+        else if (in->depth_margin < depth_veto)
+            out = 0;
+        else
+            out = in->colour;
+        state->counter = 0;
+        state->output = out;
+        return out;
+    )
 };
 
 /// Depth decides where it is sure either way, colour elsewhere.
@@ -94,11 +96,43 @@ struct MarginFusion : MarginRule<16, 8, 64> {
     static constexpr const char* name = "margin";
 };
 
-/// The chroma rule with its thresholds fixed (kernel/fusion_chroma.h). The
-/// depth and colour-alone thresholds are in sixteenths of a margin (as
-/// MarginRule's), chroma_min too; hue_min (a squared tangent) and
-/// relight_share (a share of the frame) in 1024ths: plain compile-time
-/// constants whose floats every backend spells the same.
+/// Fusion that knows what depth cannot see: depth vetoes only the colour
+/// changes that a change of light explains.
+///
+/// A reading within its noise of the background (depth margin below
+/// depth_veto) is no evidence against an object thinner than a few sigma_z:
+/// a poster on a wall, a book on a table. What such a reading does rule out
+/// is a change of the scene's light, which darkens or brightens the
+/// background's own colour without moving anything. So colour's claim
+/// stands against a depth background only where it is a change of colour,
+/// not of brightness (kernel/mixture.h's rgbdgmm_colour_evidence):
+///
+///   hue change = colour says foreground
+///                and colour_chroma >= chroma_min   (beyond the noise)
+///                and, while the frame is being relit, colour_hue >= hue_min
+///
+///   a reading with depth margin
+///     >= depth_foreground            -> foreground (colour camouflage)
+///   the frame is being relit         -> a hue change, whatever else depth says
+///   depth margin <  depth_veto       -> a hue change (a light switch, a cast
+///                                       shadow: background)
+///   no depth reading                 -> colour with margin >= colour_alone,
+///                                       or a hue change
+///   otherwise                        -> colour decides (too close to say)
+///
+/// "Being relit" is the frame context (kernel/fusion.h): colour claims more
+/// than relight_share of the depth readings while depth sees them unmoved. A
+/// light going off tints what it leaves lit (the lamp's warm light, the
+/// ambient's blue), so each pixel's colour turns by a few degrees; then only
+/// a larger turn (hue_min, a squared tangent) counts as an object, and
+/// colour alone no longer decides where depth is unsure or has no reading.
+/// Outside such frames any significant chroma counts, so faint colours on a
+/// wall show.
+///
+/// The depth and colour-alone thresholds are in sixteenths of a margin (as
+/// MarginRule's), chroma_min too; hue_min and relight_share (a share of the
+/// frame) in 1024ths. The rule keeps no memory: it stores its output and a
+/// zero counter.
 template <int DepthForeground16, int DepthVeto16, int ColourAlone16, int ChromaMin16, int HueMin1024,
           int RelightShare1024>
 struct ChromaRule {
@@ -117,19 +151,23 @@ struct ChromaRule {
     static constexpr int counter_limit = 0;  // no memory: the counter stays 0
     static constexpr bool uses_frame_context = true;
 
-    static int fuse(const rgbdgmm_fusion_input* in, rgbdgmm_fusion_state* state)
-    {
-        return rgbdgmm_fuse_chroma(in, state, depth_foreground, depth_veto, colour_alone, chroma_min, hue_min,
-                                   relight_share);
-    }
-    static std::string kernel_source()
-    {
-        using detail::fraction_literal;
-        return detail::fusion_chroma_source() + "#define RGBDGMM_FUSE(in, state) rgbdgmm_fuse_chroma((in), (state), " +
-               fraction_literal(DepthForeground16, 16) + ", " + fraction_literal(DepthVeto16, 16) + ", " +
-               fraction_literal(ColourAlone16, 16) + ", " + fraction_literal(ChromaMin16, 16) + ", " +
-               fraction_literal(HueMin1024, 1024) + ", " + fraction_literal(RelightShare1024, 1024) + ")\n";
-    }
+    RGBDGMM_FUSION_RULE((depth_foreground, depth_veto, colour_alone, chroma_min, hue_min, relight_share),
+        const int relit = in->colour_only_share > relight_share;
+        const int hue_change = in->colour && !(in->colour_chroma < chroma_min) &&
+                               (!relit || !(in->colour_hue < hue_min));
+        int out;
+        if (in->depth_valid && !(in->depth_margin < depth_foreground))
+            out = 1;
+        else if (relit || (in->depth_valid && in->depth_margin < depth_veto))
+            out = hue_change;
+        else if (!in->depth_valid)
+            out = (in->colour && !(in->colour_margin < colour_alone)) || hue_change;
+        else
+            out = in->colour;
+        state->counter = 0;
+        state->output = out;
+        return out;
+    )
 };
 
 /// Depth as MarginFusion reads it; against a depth background colour counts

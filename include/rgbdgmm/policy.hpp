@@ -9,23 +9,28 @@
 // compares against; it reads the depth stream given by the depth layout),
 // NoColour. Depth layouts: Depth16 (millimetres, 0 = no reading),
 // DepthMetres32 (float metres, 0/NaN = no reading), NoDepth.
-// Fusion: Hysteresis<K> (List 1 of the paper) or a rule of your own: any type
-// with a static `int fuse(const rgbdgmm_fusion_input*, rgbdgmm_fusion_state*)`
-// written in the kernel dialect (kernel/compat.h) and a static `name`; see
-// kernel/fusion.h for what it is given. A rule may declare `static constexpr
-// int counter_limit`: its counter stays in [-limit, limit], which a loaded
-// state must respect (fusion_counter_limit below; 127 when absent), and
-// `static constexpr bool uses_frame_context = false` when it never reads the
-// frame context (colour_only_share), which spares the backends a counting pass.
+// Fusion: Hysteresis<K> (List 1 of the paper), the rules of fusion.hpp, or
+// a rule of your own: a type with a static `name` (what reports and the
+// tool call it) whose decision RGBDGMM_FUSION_RULE (fusion_rule.hpp) writes
+// once, in the kernel dialect (kernel/compat.h), for every backend: it gives
+// the type `static int fuse(const rgbdgmm_fusion_input*,
+// rgbdgmm_fusion_state*)` for the CPU backends and `static std::string
+// kernel_source()` for those that compile rules from source (OpenCL); see
+// kernel/fusion.h for what a rule is given. Hysteresis<K> below is the
+// example, tests/user_rule/ one outside the library. Two traits, both
+// optional: `static constexpr int counter_limit`: the counter stays in
+// [-limit, limit], which a loaded state must respect (fusion_counter_limit
+// below; 127 when absent); and `static constexpr bool uses_frame_context =
+// false` when the rule never reads the frame context (colour_only_share),
+// which spares the backends a counting pass.
 //
-// The OpenCL backend compiles a rule from source, so a rule used there also
-// has `static std::string kernel_source()`: kernel-dialect text, compiled
-// after kernel/compat.h ... kernel/fusion.h and pixel.h (their functions may
-// be called), that defines RGBDGMM_FUSE(in, state) - a function-like macro
-// (or a function of that name) taking `const rgbdgmm_fusion_input*` and
-// `rgbdgmm_fusion_state*` (both in private memory) and giving the fused
-// output, 0 or 1, exactly as `fuse` does. Its text is part of the program's
-// cache key. Hysteresis<K> below is the example.
+// What the macro gives kernel_source() (written by hand it would repeat the
+// decision): kernel-dialect text, compiled after kernel/compat.h ...
+// kernel/fusion.h and pixel.h, that defines RGBDGMM_FUSE(in, state) - a
+// function-like macro (or a function of that name) taking `const
+// rgbdgmm_fusion_input*` and `rgbdgmm_fusion_state*` (both in private
+// memory) and giving the fused output, 0 or 1, exactly as `fuse` does. Its
+// text is part of the OpenCL program's cache key.
 #pragma once
 
 #include <string>
@@ -33,6 +38,7 @@
 
 #include "config.hpp"
 #include "frame.hpp"
+#include "fusion_rule.hpp"
 #include "kernel/fusion.h"
 #include "kernel/mixture.h"
 
@@ -92,14 +98,7 @@ struct Hysteresis {
     static constexpr int counter_limit = K;
     static constexpr bool uses_frame_context = false;
     static constexpr const char* name = "list1";
-    static int fuse(const rgbdgmm_fusion_input* in, rgbdgmm_fusion_state* state)
-    {
-        return rgbdgmm_fuse_list1(in, state, K);
-    }
-    static std::string kernel_source()
-    {
-        return "#define RGBDGMM_FUSE(in, state) rgbdgmm_fuse_list1((in), (state), " + std::to_string(K) + ")\n";
-    }
+    RGBDGMM_FUSION_RULE((K), return rgbdgmm_fuse_list1(in, state, K);)
 };
 
 /// The range [-value, value] a rule's counter stays in: its `counter_limit`,
