@@ -30,13 +30,16 @@
 // or () for none. C++ reads them where they are; the kernel text declares
 // each at the top of the body with the value it has in this instantiation
 // (a float as a hexadecimal literal: exactly its bits), so each set of
-// template arguments gives its own text, and thresholds are free floats.
+// template arguments gives its own text, and thresholds may be any finite
+// float (kernel_source() throws std::invalid_argument for others).
 //
 // The rest is the body: kernel-dialect statements (compat.h) that return
 // the fused output, 0 or 1, and leave the pixel's memory in *state. It may
-// call the kernel headers' functions (fusion.h, mixture.h, pixel.h, ...) and
-// contain commas and comments, but no preprocessor directives, and no names
-// of the class beyond the listed constants: the kernel text has no class.
+// call the kernel headers' functions and use their macros (fusion.h,
+// mixture.h, pixel.h, ...; the text keeps macro names, which the device
+// compiler expands from the same headers), and contain commas and comments,
+// but no preprocessor directives, no macros of its own, and no names of the
+// class beyond the listed constants: the kernel text has no class.
 // The name and the traits (counter_limit, uses_frame_context: policy.hpp)
 // are ordinary members beside the macro.
 #pragma once
