@@ -191,6 +191,26 @@ if(RGBDGMM_BUILD_TOOLS AND TARGET rgbdgmm::opencv)
     add_dependencies(test_tool rgbdgmm)
 endif()
 rgbdgmm_add_test(fusion_policies test_fusion_policies.cpp LIBS rgbdgmm::threaded)
+# RGBDGMM_FUSION_RULE refuses constants that are not names of float or int constants.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    foreach(case IN ITEMS 1 2)
+        set(expected "the first argument must list the constants the body reads by name")
+        if(case EQUAL 2)
+            set(expected "the listed constants must be float or int constant expressions")
+        endif()
+        add_test(NAME fusion_rule_refused_constants_${case} COMMAND ${CMAKE_COMMAND}
+            -DCOMPILER=${CMAKE_CXX_COMPILER} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/compile/fusion_rule_constants.cpp
+            "-DINCLUDES=${PROJECT_SOURCE_DIR}/include" -DFLAGS=-DCASE=${case} "-DEXPECTED=${expected}"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/compile/expect_error.cmake)
+    endforeach()
+endif()
+# A rule written outside the library with RGBDGMM_FUSION_RULE, on every backend.
+if(TARGET rgbdgmm::opencl)
+    rgbdgmm_add_test(fusion_user_rule test_fusion_user_rule.cpp LIBS rgbdgmm::threaded rgbdgmm::opencl)
+    target_compile_definitions(test_fusion_user_rule PRIVATE RGBDGMM_TEST_OPENCL=1)
+else()
+    rgbdgmm_add_test(fusion_user_rule test_fusion_user_rule.cpp LIBS rgbdgmm::threaded)
+endif()
 rgbdgmm_add_test(robustness_state test_robustness_state.cpp)
 # Deterministic mutation fuzzing of the readers (seeds in fuzz/corpus/<target>/).
 rgbdgmm_add_test(fuzz_state test_fuzz_state.cpp)
