@@ -15,15 +15,24 @@ inline int load_depth_mm(const ImageView& depth, int x, int y, float* mm)
     return DepthLayout::to_mm(depth.row<typename DepthLayout::element>(y)[x], mm);
 }
 
+/// Rows [y0, y1) of a depth frame as dense float millimetres, 0 = no reading,
+/// into out (the whole frame's buffer: row y at out + y * width).
+template <class DepthLayout>
+void depth_rows_to_mm(const ImageView& depth, int y0, int y1, float* out)
+{
+    for (int y = y0; y < y1; ++y)
+        for (int x = 0; x < depth.width; ++x) {
+            float mm;
+            load_depth_mm<DepthLayout>(depth, x, y, &mm);  // 0 mm where there is no reading
+            out[static_cast<std::size_t>(y) * depth.width + x] = mm;
+        }
+}
+
 /// A whole depth frame as dense float millimetres, 0 = no reading.
 template <class DepthLayout>
 void depth_to_mm(const ImageView& depth, float* out)
 {
-    for (int y = 0; y < depth.height; ++y)
-        for (int x = 0; x < depth.width; ++x) {
-            float mm;
-            out[static_cast<std::size_t>(y) * depth.width + x] = load_depth_mm<DepthLayout>(depth, x, y, &mm) ? mm : 0.0f;
-        }
+    depth_rows_to_mm<DepthLayout>(depth, 0, depth.height, out);
 }
 
 }  // namespace rgbdgmm

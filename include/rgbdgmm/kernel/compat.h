@@ -37,8 +37,8 @@ typedef std::uint16_t rgbdgmm_u16;
 
 /* Per-pixel functions the host compiler must inline into the backends' row
  * loops: there the mixture size and channel count are compile-time constants,
- * and a call per pixel would cost more than the work it saves (measured:
- * about 4 % of the colour mixture's instructions). Inlining changes no
+ * and a call per pixel would cost more than the work it saves (bench/
+ * bench_mixture shows it). Inlining changes no
  * result: every float operation stays as written. OpenCL compilers inline on
  * their own. */
 #if !defined(__OPENCL_C_VERSION__) && (defined(__GNUC__) || defined(__clang__))

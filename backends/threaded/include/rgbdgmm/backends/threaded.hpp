@@ -304,13 +304,8 @@ struct ThreadedBackend {
         /// projection of those rows.
         void project_rows(const Registration& reg, const ImageView& depth, int y0, int y1)
         {
-            const int w = reg.depth_width();
             float* mm = passes_.depth_mm();
-            for (int y = y0; y < y1; ++y)
-                for (int x = 0; x < w; ++x) {
-                    float v;
-                    mm[y * w + x] = load_depth_mm<typename P::depth_layout>(depth, x, y, &v) ? v : 0.0f;
-                }
+            depth_rows_to_mm<typename P::depth_layout>(depth, y0, y1, mm);
             passes_.project_rows(reg, mm, y0, y1);
         }
 
@@ -318,35 +313,20 @@ struct ThreadedBackend {
         /// from millimetres as Segmenter::register_raw_depth converts it: the
         /// one place the engine depends on the layout's storage.
         struct RegisteredDepth {
+            using Depth = typename P::depth_layout;
             std::vector<float> mm;
-            std::vector<std::uint16_t> depth16;
-            std::vector<float> metres32;
+            std::vector<layout_element_t<Depth>> depth;  ///< mm in the policy's depth layout
             void resize(std::size_t n)
             {
                 mm.resize(n);
-                if constexpr (std::is_same_v<typename P::depth_layout, Depth16>)
-                    depth16.resize(n);
-                else
-                    metres32.resize(n);
+                depth.resize(n);
             }
-            /// Converts elements [j0, j1) of mm.
+            /// Converts elements [j0, j1) of mm (the layout's from_mm, as the front end does).
             void store(int j0, int j1)
             {
-                for (int j = j0; j < j1; ++j) {
-                    const std::size_t i = static_cast<std::size_t>(j);
-                    if constexpr (std::is_same_v<typename P::depth_layout, Depth16>)
-                        depth16[i] = static_cast<std::uint16_t>(rgbdgmm_round_clamp(mm[i], 0, 65535));
-                    else
-                        metres32[i] = mm[i] * 0.001f;
-                }
+                for (int j = j0; j < j1; ++j) depth[static_cast<std::size_t>(j)] = Depth::from_mm(mm[static_cast<std::size_t>(j)]);
             }
-            ImageView view(int width, int height) const
-            {
-                if constexpr (std::is_same_v<typename P::depth_layout, Depth16>)
-                    return ImageView::depth16(depth16.data(), width, height);
-                else
-                    return ImageView::depth32f(metres32.data(), width, height);
-            }
+            ImageView view(int width, int height) const { return ImageView::of<Depth>(depth.data(), width, height); }
         };
 
         State state_;
