@@ -205,12 +205,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     endforeach()
 endif()
 # A rule written outside the library with RGBDGMM_FUSION_RULE, on every backend.
-if(TARGET rgbdgmm::opencl)
-    rgbdgmm_add_test(fusion_user_rule test_fusion_user_rule.cpp LIBS rgbdgmm::threaded rgbdgmm::opencl)
-    target_compile_definitions(test_fusion_user_rule PRIVATE RGBDGMM_TEST_OPENCL=1)
-else()
-    rgbdgmm_add_test(fusion_user_rule test_fusion_user_rule.cpp LIBS rgbdgmm::threaded)
-endif()
+rgbdgmm_add_test(fusion_user_rule test_fusion_user_rule.cpp LIBS rgbdgmm::backends)
 rgbdgmm_add_test(robustness_state test_robustness_state.cpp)
 # Deterministic mutation fuzzing of the readers (seeds in fuzz/corpus/<target>/).
 rgbdgmm_add_test(fuzz_state test_fuzz_state.cpp)

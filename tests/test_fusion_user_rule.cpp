@@ -140,7 +140,4 @@ TEST_CASE_TEMPLATE_DEFINE("user rule: every frame and adversarial model equals t
     CHECK(runs == (sanitizing ? 4 : 7));
 }
 
-TEST_CASE_TEMPLATE_INVOKE(user_rule_id, ThreadedCase<1>, ThreadedCase<2>, ThreadedCase<7>);
-#ifdef RGBDGMM_TEST_OPENCL
-TEST_CASE_TEMPLATE_INVOKE(user_rule_id, OpenCLCase);
-#endif
+TEST_CASE_TEMPLATE_APPLY(user_rule_id, CheckedConfigurations);
