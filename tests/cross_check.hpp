@@ -478,7 +478,8 @@ template <int M, class F>
 void for_each_other_colour_layout(F&& f)
 {
     for_each_type<Policy<Mixtures<M>, ColourRgb8, NoDepth>, Policy<Mixtures<M>, ColourRgb8, Depth16>,
-                  Policy<Mixtures<M>, ColourBgra8, DepthMetres32>, Policy<Mixtures<M>, Gray8, NoDepth>,
+                  Policy<Mixtures<M>, ColourBgra8, DepthMetres32>, Policy<Mixtures<M>, ColourRgba8, Depth16>,
+                  Policy<Mixtures<M>, Gray8, NoDepth>,
                   Policy<Mixtures<M>, Gray8, Depth16>>(f);
 }
 

@@ -1,4 +1,4 @@
-// The colour layouts besides ColourBgr8 (ColourRgb8, ColourBgra8, Gray8):
+// The colour layouts besides ColourBgr8 (ColourRgb8, ColourBgra8, ColourRgba8, Gray8):
 // every backend equals the scalar backend after every frame, on their own and
 // with each depth layout; the three-channel layouts observe B,G,R, so one
 // scene gives the ColourBgr8 model and masks bit for bit from any of them;
@@ -17,7 +17,7 @@ using namespace xcheck;
 namespace {
 
 const int layout_sizes[][2] = {{1, 1}, {7, 3}, {37, 19}};
-constexpr int layouts_per_m = 5;  // for_each_other_colour_layout
+constexpr int layouts_per_m = 6;  // for_each_other_colour_layout
 
 /// Runs the scene through two policies that differ only in the colour
 /// layout, on the scalar backend; the first difference of state or result.
@@ -42,7 +42,7 @@ std::string layout_difference(int w, int h, int frames)
 
 }  // namespace
 
-TEST_CASE_TEMPLATE_DEFINE("ColourRgb8, ColourBgra8, Gray8: every frame of the scene equals the scalar backend", Case,
+TEST_CASE_TEMPLATE_DEFINE("ColourRgb8, ColourBgra8, ColourRgba8, Gray8: every frame of the scene equals the scalar backend", Case,
                           other_layouts_id)
 {
     const auto t0 = std::chrono::steady_clock::now();
@@ -58,15 +58,17 @@ TEST_CASE_TEMPLATE_DEFINE("ColourRgb8, ColourBgra8, Gray8: every frame of the sc
 
 TEST_CASE_TEMPLATE_APPLY(other_layouts_id, CheckedBackends);
 
-TEST_CASE("ColourRgb8 and ColourBgra8 give ColourBgr8's model and masks, bit for bit, on the same scene")
+TEST_CASE("ColourRgb8, ColourBgra8 and ColourRgba8 give ColourBgr8's model and masks, bit for bit, on the same scene")
 {
     using Bgr5 = Policy<Mixtures<5>, ColourBgr8, Depth16>;
     using Rgb5 = Policy<Mixtures<5>, ColourRgb8, Depth16>;
     using Bgr3 = Policy<Mixtures<3>, ColourBgr8, DepthMetres32>;
     using Bgra3 = Policy<Mixtures<3>, ColourBgra8, DepthMetres32>;
+    using Rgba5 = Policy<Mixtures<5>, ColourRgba8, Depth16>;
     for (const auto& s : layout_sizes) {
         CHECK(layout_difference<Bgr5, Rgb5>(s[0], s[1], 300) == "");
         CHECK(layout_difference<Bgr3, Bgra3>(s[0], s[1], 300) == "");
+        CHECK(layout_difference<Bgr5, Rgba5>(s[0], s[1], 300) == "");
     }
     // A control that can fail: grey is another model.
     using BgrOnly = Policy<Mixtures<3>, ColourBgr8, NoDepth>;

@@ -94,6 +94,23 @@ struct ColourBgra8 {
     }
 };
 
+/// 8-bit red-green-blue plus a fourth byte that is not observed (PIL's and
+/// the web's RGBA, Android's RGBA_8888).
+struct ColourRgba8 {
+    static constexpr LayoutKind kind = LayoutKind::colour;
+    static constexpr const char* name = "ColourRgba8";
+    using element = std::uint8_t;
+    static constexpr PixelFormat format{"rgba8", "8-bit RGBA (4 channels, the 4th ignored)", 4, 1};
+    static constexpr int channels = 3;
+    static constexpr bool augmented = false;
+    RGBDGMM_COLOUR_LOADER(uchar, rgbdgmm_load_rgba8)
+    static void encode_bgr8(const std::uint8_t* bgr, element* px)
+    {
+        for (int c = 0; c < 3; ++c) px[c] = bgr[2 - c];
+        px[3] = 255;
+    }
+};
+
 /// 8-bit grey (cv::Mat CV_8UC1): a one-channel colour mixture.
 struct Gray8 {
     static constexpr LayoutKind kind = LayoutKind::colour;

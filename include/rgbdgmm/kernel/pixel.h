@@ -44,6 +44,13 @@ RGBDGMM_INLINE void rgbdgmm_load_bgra8(RGBDGMM_GLOBAL const rgbdgmm_u8* row, int
     out[2] = (float)row[4 * x + 2];
 }
 
+RGBDGMM_INLINE void rgbdgmm_load_rgba8(RGBDGMM_GLOBAL const rgbdgmm_u8* row, int x, float* out)
+{
+    out[0] = (float)row[4 * x + 2];
+    out[1] = (float)row[4 * x + 1];
+    out[2] = (float)row[4 * x + 0];
+}
+
 RGBDGMM_INLINE void rgbdgmm_load_gray8(RGBDGMM_GLOBAL const rgbdgmm_u8* row, int x, float* out)
 {
     out[0] = (float)row[x];
