@@ -323,6 +323,30 @@ TEST_CASE("tool: a good params file and an identity calibration are accepted")
     CHECK(p.out.find("varThreshold: 20") != std::string::npos);
 }
 
+TEST_CASE("tool: calibration --kinect-v1 writes the built-in calibration, which reads back the same")
+{
+    const std::string expected = rgbdgmm::calibration_yaml(rgbdgmm::kinect_v1_calibration());
+    const Run printed = tool("calibration --kinect-v1");
+    CHECK(printed.status == 0);
+    CHECK(printed.out == expected);
+    const fs::path file = scratch() / "kinect_v1.yml";
+    fs::remove(file);
+    CHECK(tool("calibration --kinect-v1 '" + file.string() + "'").status == 0);
+    CHECK(rgbdgmm::calibration_yaml(rgbdgmm::read_calibration(file.string())) == expected);
+    const Run checked = tool("calibration --check '" + file.string() + "'");
+    CHECK(checked.status == 0);
+    CHECK(checked.out == expected);
+    for (const char* bad : {"calibration", "calibration --kinect-v2", "calibration --check"}) {
+        const Run r = tool(bad);
+        INFO(bad << ": " << r.err);
+        CHECK(r.status == 2);
+        CHECK(r.err.find("expected 'calibration --kinect-v1 [FILE]'") != std::string::npos);
+    }
+    const Run missing = tool("calibration --check '" + (scratch() / "missing.yml").string() + "'");
+    CHECK(missing.status != 0);
+    CHECK(missing.err.find("missing.yml") != std::string::npos);
+}
+
 TEST_CASE("tool: depth from its own camera is registered with --calibration")
 {
     rgbdgmm::synth::SceneConfig cfg;

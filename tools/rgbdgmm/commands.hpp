@@ -8,6 +8,7 @@ int run_demo(int argc, char** argv);
 int run_segment(int argc, char** argv);
 int run_evaluate(int argc, char** argv);
 int run_params(int argc, char** argv);
+int run_calibration(int argc, char** argv);
 
 /// Help texts (printed by --help and `rgbdgmm help`).
 const char* main_help();

@@ -9,6 +9,7 @@
 #include <rgbdgmm/eval/metrics.hpp>
 #include <rgbdgmm/io/sequence.hpp>
 #include <rgbdgmm/io/writer.hpp>
+#include <rgbdgmm/opencv/calibration.hpp>
 
 #include <cstdio>
 #include <optional>
@@ -75,6 +76,25 @@ int run_params(int argc, char** argv)
     }
     std::fputs(params_yaml(rgbdgmm::Params{}).c_str(), stdout);
     return 0;
+}
+
+int run_calibration(int argc, char** argv)
+{
+    const std::string usage = "expected 'calibration --kinect-v1 [FILE]' or 'calibration --check FILE'";
+    const std::string option = argc > 2 ? argv[2] : "";
+    if (option == "--kinect-v1" && argc <= 4) {
+        const rgbdgmm::Calibration c = rgbdgmm::kinect_v1_calibration();
+        if (argc == 4)
+            rgbdgmm::write_calibration(argv[3], c);
+        else
+            std::fputs(rgbdgmm::calibration_yaml(c).c_str(), stdout);
+        return 0;
+    }
+    if (option == "--check" && argc == 4) {
+        std::fputs(rgbdgmm::calibration_yaml(rgbdgmm::read_calibration(argv[3])).c_str(), stdout);
+        return 0;
+    }
+    throw UsageError("calibration: " + usage);
 }
 
 }  // namespace rgbdgmm_tool

@@ -36,6 +36,9 @@ const char* main_help()
            "  evaluate   score a folder of bin%06d.png masks against a sequence's ground truth\n"
            "  params     print the --params file format with the default values\n"
            "             (params --check FILE: read FILE and print what it amounts to)\n"
+           "  calibration --kinect-v1 [FILE]: write the built-in Kinect v1 calibration as YAML (to\n"
+           "             FILE, else standard output), the template for --calibration; --check FILE:\n"
+           "             read and validate FILE and print what it amounts to\n"
            "\n"
            "Exit status: 0 done, 1 failed (demo: also a backend built in that cannot start), 2 bad\n"
            "command line or input (wherever in the input it is found), 3 backends disagree (demo).\n";

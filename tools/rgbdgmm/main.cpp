@@ -1,4 +1,4 @@
-// rgbdgmm - the command-line tool: demo, segment, evaluate, params.
+// rgbdgmm - the command-line tool: demo, segment, evaluate, params, calibration.
 #include "cli.hpp"
 #include "commands.hpp"
 
@@ -44,7 +44,9 @@ int main(int argc, char** argv)
         if (command == "segment") return run_segment(argc, argv);
         if (command == "evaluate") return run_evaluate(argc, argv);
         if (command == "params") return run_params(argc, argv);
-        throw UsageError("unknown command '" + command + "' (expected demo, segment, evaluate, params or help)");
+        if (command == "calibration") return run_calibration(argc, argv);
+        throw UsageError("unknown command '" + command +
+                         "' (expected demo, segment, evaluate, params, calibration or help)");
     } catch (const UsageError& e) {
         report(e.what());
         return 2;

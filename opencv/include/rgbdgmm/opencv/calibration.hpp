@@ -320,6 +320,20 @@ inline Calibration read_calibration(const std::string& path)
     return c;
 }
 
+namespace detail {
+/// A calibration's fields into an open FileStorage.
+inline void write_calibration_fields(cv::FileStorage& fs, const Calibration& c)
+{
+    fs << "depth_unit_mm" << c.depth_unit_mm;
+    write_intrinsics(fs, "depth", c.depth);
+    write_intrinsics(fs, "colour", c.colour);
+    cv::Mat R(3, 3, CV_64F), t(3, 1, CV_64F);
+    for (int k = 0; k < 9; ++k) R.at<double>(k / 3, k % 3) = c.rotation(k / 3, k % 3);
+    for (int k = 0; k < 3; ++k) t.at<double>(k, 0) = c.translation(k);
+    fs << "rotation" << R << "translation" << t;
+}
+}  // namespace detail
+
 /// Writes a calibration (validated first) so that read_calibration returns
 /// the same numbers: doubles are printed with 17 significant digits.
 inline void write_calibration(const std::string& path, const Calibration& c)
@@ -332,14 +346,17 @@ inline void write_calibration(const std::string& path, const Calibration& c)
     } catch (const cv::Exception& e) {
         throw std::runtime_error("rgbdgmm: cannot write calibration file '" + path + "': " + e.msg);
     }
-    fs << "depth_unit_mm" << c.depth_unit_mm;
-    detail::write_intrinsics(fs, "depth", c.depth);
-    detail::write_intrinsics(fs, "colour", c.colour);
-    cv::Mat R(3, 3, CV_64F), t(3, 1, CV_64F);
-    for (int k = 0; k < 9; ++k) R.at<double>(k / 3, k % 3) = c.rotation(k / 3, k % 3);
-    for (int k = 0; k < 3; ++k) t.at<double>(k, 0) = c.translation(k);
-    fs << "rotation" << R << "translation" << t;
+    detail::write_calibration_fields(fs, c);
     fs.release();
+}
+
+/// The text write_calibration writes, as YAML.
+inline std::string calibration_yaml(const Calibration& c)
+{
+    validate(c);
+    cv::FileStorage fs(".yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
+    detail::write_calibration_fields(fs, c);
+    return fs.releaseAndGetString();
 }
 
 }  // namespace rgbdgmm
