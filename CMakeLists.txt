@@ -83,9 +83,10 @@ foreach(target IN LISTS RGBDGMM_EXPORTED)
 endforeach()
 
 if(RGBDGMM_INSTALL)
-    install(DIRECTORY include/ backends/scalar/include/ backends/threaded/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+    # Each backend's folder is installed by its rgbdgmm_backend() line.
+    install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
     if(TARGET rgbdgmm_opencl)
-        install(DIRECTORY backends/opencl/include/ ${RGBDGMM_GENERATED_INCLUDE}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+        install(DIRECTORY ${RGBDGMM_GENERATED_INCLUDE}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})  # the embedded kernels
     endif()
     if(TARGET rgbdgmm_opencv)
         install(DIRECTORY opencv/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

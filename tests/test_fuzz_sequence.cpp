@@ -1,4 +1,4 @@
-// Fuzzing the dataset readers of rgbdgmm/io/sequence.hpp (issue 10): each
+// Fuzzing the dataset readers of rgbdgmm/io/sequence.hpp: each
 // iteration writes a tiny valid sequence (SBM-RGBD, CDnet or a folder of
 // images with depth and ground truth), damages it - mutated bytes, PNG, BMP
 // and JPEG header fields set to boundary values (PNG chunks resealed so the

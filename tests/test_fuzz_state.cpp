@@ -1,4 +1,4 @@
-// Fuzzing load_state (issue 10): mutated seed states from
+// Fuzzing load_state: mutated seed states from
 // tests/fuzz/corpus/state must load as a state without an impossible value
 // or be refused with a std::exception - never crash, hang or allocate what
 // the file merely declares (the address space is capped). Half the mutants

@@ -1,4 +1,4 @@
-// Fuzzing the cv::FileStorage readers (issue 10): mutated seed files from
+// Fuzzing the cv::FileStorage readers: mutated seed files from
 // tests/fuzz/corpus/calibration and tests/fuzz/corpus/params must read as
 // values their validate() accepts or be refused with a std::exception -
 // never crash, hang or allocate without bound (the address space is capped).

@@ -1,4 +1,4 @@
-// Issue 10 (robustness): state files and set_state refuse what no model can
+// Robustness: state files and set_state refuse what no model can
 // hold, sizes are checked before anything is allocated, parameters are
 // checked as the floats the kernels read, and the learning rate cannot
 // overflow.

@@ -1,4 +1,4 @@
-// Issue 10 (robustness): integers in cv::FileStorage files (the tool's
+// Robustness: integers in cv::FileStorage files (the tool's
 // --params file, calibration files) are checked as written. OpenCV keeps
 // integers as int and wraps wider literals silently (history: 4294967796
 // reads as 500), so the readers find such literals in the text first; a real
