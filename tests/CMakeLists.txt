@@ -190,7 +190,7 @@ if(RGBDGMM_BUILD_TOOLS AND TARGET rgbdgmm::opencv)
     target_compile_definitions(test_tool PRIVATE RGBDGMM_TOOL="$<TARGET_FILE:rgbdgmm>")
     add_dependencies(test_tool rgbdgmm)
 endif()
-rgbdgmm_add_test(fusion_policies test_fusion_policies.cpp LIBS rgbdgmm::threaded)
+rgbdgmm_add_test(fusion_policies test_fusion_policies.cpp)
 # RGBDGMM_FUSION_RULE refuses constants that are not names of float or int constants.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     foreach(case IN ITEMS 1 2)

@@ -1,9 +1,9 @@
 // The fusion policies of rgbdgmm/fusion.hpp: each rule's decisions on
 // hand-made inputs, the per-pixel state they leave, their kernel text (and
-// how RGBDGMM_FUSION_RULE writes it), equality across the CPU backends, and
-// an accuracy check on two short built-in scenes: margin must beat List 1
-// on both camouflage presets, and chroma keep the boards that depth cannot
-// resolve.
+// how RGBDGMM_FUSION_RULE writes it), and an accuracy check on two short
+// built-in scenes: margin must beat List 1 on both camouflage presets, and
+// chroma keep the boards that depth cannot resolve. Every backend's equality on every rule is test_backends' rule
+// cross-check (tests/fusion_rules.hpp).
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -15,7 +15,6 @@
 #include <string_view>
 #include <vector>
 
-#include "rgbdgmm/backends/threaded.hpp"
 #include "rgbdgmm/eval/metrics.hpp"
 #include "rgbdgmm/fusion.hpp"
 #include "rgbdgmm/rgbdgmm.hpp"
@@ -270,7 +269,6 @@ TEST_CASE("RGBDGMM_FUSION_RULE: constants by name, floats with their exact bits"
 namespace {
 
 using MarginPolicy = rgbdgmm::Policy<rgbdgmm::Mixtures<5>, rgbdgmm::ColourBgr8, rgbdgmm::Depth16, rgbdgmm::MarginFusion>;
-using VetoPolicy = rgbdgmm::Policy<rgbdgmm::Mixtures<5>, rgbdgmm::ColourBgr8, rgbdgmm::Depth16, rgbdgmm::DepthVeto>;
 using List1Policy = rgbdgmm::Policy<rgbdgmm::Mixtures<5>, rgbdgmm::ColourBgr8, rgbdgmm::Depth16, rgbdgmm::Hysteresis<3>>;
 
 rgbdgmm::synth::Scene short_scene(const std::string& preset, int frames)
@@ -306,27 +304,6 @@ rgbdgmm::eval::SequenceEvaluator after_warmup(const rgbdgmm::synth::Scene& scene
 }
 
 }  // namespace
-
-TEST_CASE_TEMPLATE("Fusion policies: threaded backend equals scalar byte for byte", P, MarginPolicy, VetoPolicy)
-{
-    const rgbdgmm::synth::Scene scene = short_scene("depth_camouflage", 90);
-    const int w = scene.width(), h = scene.height();
-    rgbdgmm::Segmenter<P, rgbdgmm::ScalarBackend> scalar(w, h);
-    rgbdgmm::ThreadedBackend::Options opt;
-    opt.threads = 2;
-    rgbdgmm::Segmenter<P, rgbdgmm::ThreadedBackend> threaded(w, h, rgbdgmm::Params{}, opt);
-    std::size_t differing = 0;
-    for_each_frame(scene, [&](int, const rgbdgmm::synth::SyntheticFrame&, const rgbdgmm::ImageView& colour,
-                              const rgbdgmm::ImageView& depth) {
-        const std::vector<std::uint8_t> a = scalar.apply(colour, depth).fused_mask.data;
-        const std::vector<std::uint8_t>& b = threaded.apply(colour, depth).fused_mask.data;
-        for (std::size_t p = 0; p < a.size(); ++p) differing += a[p] != b[p];
-    });
-    CHECK(differing == 0);
-    const rgbdgmm::State sa = scalar.state(), sb = threaded.state();
-    CHECK(sa.fusion_counter == sb.fusion_counter);
-    CHECK(sa.fusion_output == sb.fusion_output);
-}
 
 TEST_CASE("MarginFusion beats List 1 on the camouflage scenes")
 {
