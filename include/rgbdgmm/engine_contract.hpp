@@ -40,7 +40,7 @@
 //     raw-depth order: in.depth is in the depth grid; the engine registers it
 //     (scatter + resolve_depth), turns the registered millimetres into the
 //     policy's depth layout exactly as Segmenter's register_raw_depth() does
-//     (whole mm for Depth16, mm * 0.001f for DepthMetres32), and runs
+//     (the layout's from_mm, kernel/pixel.h), and runs
 //     process() on the colour grid with that depth frame.
 // The Segmenter passes the same Registration object (never an identity one)
 // on every call, so an engine may keep what it derives from it (the lookup
