@@ -41,6 +41,10 @@ rgbdgmm_add_test(worker_pool test_worker_pool.cpp LIBS rgbdgmm::threaded)
 set_tests_properties(worker_pool PROPERTIES TIMEOUT 30)
 if(TARGET rgbdgmm::opencv)
     rgbdgmm_add_test(io test_io.cpp LIBS opencv)
+    # The OpenCV drop-in subtractors (rgbdgmm/opencv/subtractor.hpp) against MOG2
+    # on vtest.avi on every backend, and the RGB-D one against Segmenter.
+    rgbdgmm_add_test(opencv_subtractor test_opencv_subtractor.cpp LIBS opencv rgbdgmm::backends)
+    set_tests_properties(opencv_subtractor PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
 # An outside project using an installed copy through find_package(rgbdgmm).
