@@ -1,16 +1,18 @@
-// tests/fusion_rules.hpp - the fusion rules the backend cross-checks run.
-// A new rule goes on one line of AllFusionRules, and every cross-check over
-// the list (test_backends, test_registration_backends) runs it on every
-// backend.
+// tests/fusion_rules.hpp - the fusion rules the backend cross-checks run:
+// the library's built-in ones (BuiltInFusionRules, rgbdgmm/fusion_list.hpp),
+// so a new built-in rule runs in every cross-check over the list
+// (test_backends, test_registration_backends) on every backend.
 #pragma once
 
 #include "cross_check.hpp"
-#include "rgbdgmm/fusion.hpp"
+#include "rgbdgmm/fusion_list.hpp"
 
 namespace xcheck {
 
+template <class List>
+struct FusionRulesOf;
 template <class... Rules>
-struct FusionRules {
+struct FusionRulesOf<FusionRuleList<Rules...>> {
     /// Calls f(type_tag<Rule>{}) for each rule.
     template <class F>
     static void for_each(F&& f)
@@ -20,10 +22,6 @@ struct FusionRules {
     static constexpr int count = static_cast<int>(sizeof...(Rules));
 };
 
-using AllFusionRules = FusionRules<
-    Hysteresis<3>,  // List 1 as the paper runs it
-    DepthVeto,
-    MarginFusion,
-    ChromaFusion>;
+using AllFusionRules = FusionRulesOf<BuiltInFusionRules>;
 
 }  // namespace xcheck

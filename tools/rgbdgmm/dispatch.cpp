@@ -2,9 +2,9 @@
 // from rgbdgmm::BuiltBackends.
 #include "dispatch.hpp"
 
-#include "fusion_rules.hpp"
-
+#include <rgbdgmm/backend_list.hpp>
 #include <rgbdgmm/backends/all.hpp>
+#include <rgbdgmm/fusion_list.hpp>
 
 #include <stdexcept>
 
@@ -53,17 +53,9 @@ bool needs_colour(Modality m) { return m != Modality::depth; }
 
 std::vector<int> mixture_counts() { return {3, 5}; }
 
-namespace {
-template <class... Rules>
-std::vector<std::string> names_of(RuleList<Rules...>)
-{
-    return {std::string(Rules::name)...};
-}
-}  // namespace
+std::vector<std::string> fusion_names() { return rgbdgmm::fusion_rule_names<rgbdgmm::BuiltInFusionRules>(); }
 
-std::vector<std::string> fusion_names() { return names_of(FusionRules{}); }
-
-std::string default_fusion_name() { return default_fusion; }
+std::string default_fusion_name() { return rgbdgmm::DefaultFusionRule::name; }
 
 std::unique_ptr<AnySegmenter> make_segmenter(const SegmenterSpec& spec)
 {

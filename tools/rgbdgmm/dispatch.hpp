@@ -45,7 +45,7 @@ std::vector<std::string> backends_taking_threads();
 std::vector<int> mixture_counts();
 /// Names of the fusion rules the tool offers (their policies' static `name`).
 std::vector<std::string> fusion_names();
-/// The default rule's name (see dispatch_impl.hpp, default_fusion).
+/// The default rule's name (rgbdgmm::DefaultFusionRule, fusion_list.hpp).
 std::string default_fusion_name();
 
 struct SegmenterSpec {

@@ -4,9 +4,9 @@
 #pragma once
 
 #include "dispatch.hpp"
-#include "fusion_rules.hpp"
 
 #include <rgbdgmm/backend_list.hpp>
+#include <rgbdgmm/fusion_list.hpp>
 #include <rgbdgmm/opencv.hpp>
 #include <rgbdgmm/segmenter.hpp>
 
@@ -64,27 +64,17 @@ std::unique_ptr<AnySegmenter> make_adapter(const SegmenterSpec& spec, const type
     return std::make_unique<SegmenterAdapter<P, Backend>>(spec, options);
 }
 
-template <class T>
-struct TypeTag {
-    using type = T;
-};
-
-/// The fused policy whose rule is named spec.fusion (or the default).
-template <int M, class Backend, class... Rules>
-std::unique_ptr<AnySegmenter> make_fused(const SegmenterSpec& spec, const typename Backend::Options& options,
-                                         RuleList<Rules...>)
+/// The fused policy whose rule is named spec.fusion (or the default), from
+/// the library's list of built-in rules.
+template <int M, class Backend>
+std::unique_ptr<AnySegmenter> make_fused(const SegmenterSpec& spec, const typename Backend::Options& options)
 {
-    const std::string wanted = spec.fusion.empty() ? std::string(default_fusion) : spec.fusion;
-    std::unique_ptr<AnySegmenter> out;
-    auto try_rule = [&](auto tag) {
+    const std::string wanted = spec.fusion.empty() ? std::string(rgbdgmm::DefaultFusionRule::name) : spec.fusion;
+    return rgbdgmm::with_fusion_rule<rgbdgmm::BuiltInFusionRules>(wanted, [&](auto tag) {
         using Rule = typename decltype(tag)::type;
-        if (!out && wanted == Rule::name)
-            out = make_adapter<rgbdgmm::Policy<rgbdgmm::Mixtures<M>, rgbdgmm::ColourBgr8, rgbdgmm::Depth16, Rule>,
-                               Backend>(spec, options);
-    };
-    (try_rule(TypeTag<Rules>{}), ...);
-    if (!out) throw std::invalid_argument("unknown fusion rule '" + wanted + "'");
-    return out;
+        return make_adapter<rgbdgmm::Policy<rgbdgmm::Mixtures<M>, rgbdgmm::ColourBgr8, rgbdgmm::Depth16, Rule>, Backend>(
+            spec, options);
+    });
 }
 
 template <int M, class Backend>
@@ -100,7 +90,7 @@ std::unique_ptr<AnySegmenter> make_modality(const SegmenterSpec& spec, const typ
     case Modality::augmented:
         return make_adapter<Policy<Mixtures<M>, rgbdgmm::AugmentedBgrd, rgbdgmm::Depth16>, Backend>(spec, options);
     case Modality::fused:
-        return make_fused<M, Backend>(spec, options, FusionRules{});
+        return make_fused<M, Backend>(spec, options);
     }
     throw std::invalid_argument("unknown modality");
 }
