@@ -21,14 +21,13 @@
 #include <vector>
 
 #include "engine_contract.hpp"
+#include "named_types.hpp"
 
 namespace rgbdgmm {
 
-/// Stands for the type T in a generic lambda's argument: decltype(tag)::type.
-template <class T>
-struct backend_tag {
-    using type = T;
-};
+/// Stands for the backend B in a generic lambda's argument: decltype(tag)::type.
+template <class B>
+using backend_tag = type_tag<B>;
 
 template <class... Backends>
 struct BackendList {
@@ -50,24 +49,17 @@ void for_each_backend(F&& f)
 }
 
 /// The backends' names (their tags' static `name`), in list order.
-template <class... Backends>
-std::vector<std::string> backend_names(BackendList<Backends...>)
-{
-    return {std::string(Backends::name)...};
-}
 template <class List>
 std::vector<std::string> backend_names()
 {
-    return backend_names(List{});
+    return detail::type_names(List{});
 }
 
 /// "a, b, c": the names for a message.
 template <class List>
 std::string backend_names_text(const char* separator = ", ")
 {
-    std::string text;
-    for (const std::string& n : backend_names<List>()) text += (text.empty() ? "" : separator) + n;
-    return text;
+    return detail::names_text(backend_names<List>(), separator);
 }
 
 template <class List>
@@ -77,22 +69,6 @@ bool has_backend(const std::string& name)
         if (n == name) return true;
     return false;
 }
-
-namespace detail {
-template <class R, class F>
-R with_backend_named(const std::string& name, F&, const std::string& listed, BackendList<>)
-{
-    throw std::invalid_argument("rgbdgmm: no backend named '" + name + "'; the backends built are " + listed);
-}
-template <class R, class F, class B, class... Rest>
-R with_backend_named(const std::string& name, F& f, const std::string& listed, BackendList<B, Rest...>)
-{
-    if (name == B::name) return f(backend_tag<B>{});
-    return with_backend_named<R>(name, f, listed, BackendList<Rest...>{});
-}
-template <class B, class... Rest>
-B first_backend(BackendList<B, Rest...>);
-}  // namespace detail
 
 /// Whether Backend::Options has a thread count (`threads`, 0 = all hardware
 /// threads), which a program may set from its own option.
@@ -104,7 +80,7 @@ struct has_thread_count<Backend, std::void_t<decltype(std::declval<typename Back
 
 /// The first backend of List: BuiltBackends' reference.
 template <class List>
-using first_backend = decltype(detail::first_backend(List{}));
+using first_backend = decltype(detail::first_type(List{}));
 
 /// Returns f(backend_tag<B>{}) for the backend B of List named `name` (every
 /// backend's f must return the same type); throws std::invalid_argument
@@ -113,7 +89,10 @@ template <class List, class F>
 auto with_backend(const std::string& name, F&& f) -> decltype(f(backend_tag<first_backend<List>>{}))
 {
     using R = decltype(f(backend_tag<first_backend<List>>{}));
-    return detail::with_backend_named<R>(name, f, backend_names_text<List>(), List{});
+    return detail::with_named<R>(name, f,
+                                 "rgbdgmm: no backend named '" + name + "'; the backends built are " +
+                                     backend_names_text<List>(),
+                                 List{});
 }
 
 }  // namespace rgbdgmm

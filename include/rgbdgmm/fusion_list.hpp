@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "fusion.hpp"
+#include "named_types.hpp"
 #include "policy.hpp"
 
 namespace rgbdgmm {
@@ -33,48 +34,27 @@ using DefaultFusionRule = ChromaFusion;
 
 /// Stands for the rule type T in a generic lambda's argument: decltype(tag)::type.
 template <class T>
-struct fusion_rule_tag {
-    using type = T;
-};
+using fusion_rule_tag = type_tag<T>;
 
-template <class... Rules>
-std::vector<std::string> fusion_rule_names(FusionRuleList<Rules...>)
-{
-    return {std::string(Rules::name)...};
-}
+/// The rules' names (their static `name`), in list order.
 template <class List>
 std::vector<std::string> fusion_rule_names()
 {
-    return fusion_rule_names(List{});
+    return detail::type_names(List{});
 }
-
-namespace detail {
-template <class R, class F>
-R with_fusion_rule_named(const std::string& name, F&, const std::string& listed, FusionRuleList<>)
-{
-    throw std::invalid_argument("rgbdgmm: no fusion rule named '" + name + "'; the rules offered are " + listed);
-}
-template <class R, class F, class Rule, class... Rest>
-R with_fusion_rule_named(const std::string& name, F& f, const std::string& listed, FusionRuleList<Rule, Rest...>)
-{
-    if (name == Rule::name) return f(fusion_rule_tag<Rule>{});
-    return with_fusion_rule_named<R>(name, f, listed, FusionRuleList<Rest...>{});
-}
-template <class Rule, class... Rest>
-Rule first_fusion_rule(FusionRuleList<Rule, Rest...>);
-}  // namespace detail
 
 /// Returns f(fusion_rule_tag<Rule>{}) for the rule of List named `name`
 /// (every rule's f must return the same type); throws std::invalid_argument
 /// naming the rules of List where none is called so.
 template <class List, class F>
 auto with_fusion_rule(const std::string& name, F&& f)
-    -> decltype(f(fusion_rule_tag<decltype(detail::first_fusion_rule(List{}))>{}))
+    -> decltype(f(fusion_rule_tag<decltype(detail::first_type(List{}))>{}))
 {
-    using R = decltype(f(fusion_rule_tag<decltype(detail::first_fusion_rule(List{}))>{}));
-    std::string listed;
-    for (const std::string& n : fusion_rule_names<List>()) listed += (listed.empty() ? "" : ", ") + n;
-    return detail::with_fusion_rule_named<R>(name, f, listed, List{});
+    using R = decltype(f(fusion_rule_tag<decltype(detail::first_type(List{}))>{}));
+    return detail::with_named<R>(name, f,
+                                 "rgbdgmm: no fusion rule named '" + name + "'; the rules offered are " +
+                                     detail::names_text(fusion_rule_names<List>(), ", "),
+                                 List{});
 }
 
 }  // namespace rgbdgmm
