@@ -6,6 +6,7 @@
 // every fusion rule.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -114,6 +115,58 @@ struct Broken {
 };
 
 }  // namespace
+
+/// The OpenCL backend with the mixture stages at `Lanes` pixels per work-item.
+template <int Lanes>
+struct OpenCLLanes : BackendCase<OpenCLBackend> {
+    static OpenCLBackend::Options options()
+    {
+        OpenCLBackend::Options o{};
+        o.lanes = Lanes;
+        return o;
+    }
+    static std::string name() { return "opencl(lanes " + std::to_string(Lanes) + ")"; }
+};
+
+// One lane runs in every other OpenCL check (their odd sizes); 2 and 16,
+// the narrowest vectors and PoCL's choice, bound the widths between.
+TEST_CASE_TEMPLATE("opencl: lane vectors in the mixture stages give the scalar backend's bytes", Case, OpenCLLanes<2>,
+                   OpenCLLanes<16>)
+{
+    // 32x6 and 16x7 divide by 16, so each count runs as asked; every
+    // layout, the adversarial models (ties, clamps, denormals) included.
+    int runs = 0;
+    auto one = [&](auto tag) {
+        using P = typename decltype(tag)::type;
+        runs += cross_check_scene<Case, P>(32, 6, 120);
+        runs += adversarial_run<Case, P>(16, 7);
+    };
+    for_each_layout<3>(one);
+    if constexpr (!sanitizing) for_each_layout<5>(one);
+    CHECK(runs == 2 * (sanitizing ? 7 : 14));
+}
+
+TEST_CASE("opencl: the lane count is the largest power of two that divides both grids, 1 when asked")
+{
+    using P = Policy<Mixtures<3>, ColourBgr8, Depth16>;
+    auto lanes = [](int wanted, int w, int h, int dw, int dh) {
+        OpenCLBackend::Options o{};
+        o.lanes = wanted;
+        return OpenCLBackend::Engine<P>(w, h, dw, dh, o).lanes();
+    };
+    CHECK(lanes(16, 32, 6, 32, 6) == 16);
+    CHECK(lanes(16, 36, 2, 36, 2) == 8);
+    CHECK(lanes(16, 37, 19, 37, 19) == 1);
+    CHECK(lanes(16, 32, 6, 30, 6) == 4);  // the depth grid's 180 pixels
+    CHECK(lanes(8, 64, 4, 64, 4) == 8);
+    CHECK(lanes(1, 64, 4, 64, 4) == 1);
+    const opencl::DeviceInfo device = opencl::choose_device(-1, -1);
+    const int preferred = device.gpu ? 1 : std::min(16, device.preferred_float_width);
+    CHECK(lanes(0, 64, 4, 64, 4) <= preferred);
+    CHECK(lanes(0, 64, 4, 64, 4) * 2 > preferred);
+    CHECK_THROWS_WITH_AS(lanes(17, 32, 6, 32, 6), doctest::Contains("lanes = 17; expected 0"), std::invalid_argument);
+    CHECK_THROWS_AS(lanes(-1, 32, 6, 32, 6), std::invalid_argument);
+}
 
 TEST_CASE("opencl: devices are listed and the chosen one is bit-exact")
 {

@@ -1,7 +1,7 @@
 /* backends/opencl/kernels/rgbdgmm.cl - the OpenCL backend's entry points,
- * one work-item per pixel: each indexes its planes and calls the shared
- * per-pixel code of include/rgbdgmm/kernel/ (the very text the host
- * backends run).
+ * one work-item per pixel (per RGBDGMM_LANES pixels in the mixture stages):
+ * each indexes its planes and calls the shared per-pixel code of
+ * include/rgbdgmm/kernel/ (the very text the host backends run).
  *
  * The includes below are the whole program's headers, in their one order;
  * the build's embedding step (cmake/embed_kernels.cmake) resolves them into
@@ -10,6 +10,7 @@
  * definition of rgbdgmm_fuse_by_rule, declared below. The policy arrives as
  * -D defines, each taken from the policy or its layouts (layout.hpp):
  *   RGBDGMM_MODES            M
+ *   RGBDGMM_LANES            pixels per work-item of the mixture stages
  *   RGBDGMM_HAS_COLOUR       1 with a colour stream
  *   RGBDGMM_COLOUR_T         the colour layout's element type
  *   RGBDGMM_LOAD_COLOUR      its loader (kernel/pixel.h)
@@ -34,6 +35,13 @@
 #include "rgbdgmm/kernel/atomic.h"
 #include "rgbdgmm/kernel/registration.h"
 
+/* The mixture stages run RGBDGMM_LANES neighbouring pixels per work-item
+ * (kernel/compat.h's lane vectors), from pixel first = id * RGBDGMM_LANES;
+ * the engine picks a lane count that divides the plane, so every batch is
+ * whole. Inputs are read a pixel at a time into private rows of lanes, and
+ * outputs written a lane vector at a time. */
+#define RGBDGMM_FIRST_PIXEL() ((int)get_global_id(0) * RGBDGMM_LANES)
+
 #if RGBDGMM_HAS_COLOUR
 /* Colour (or augmented) mixture stage. */
 __kernel void rgbdgmm_colour_stage(__global float* weight, __global float* variance, __global float* mean,
@@ -42,48 +50,64 @@ __kernel void rgbdgmm_colour_stage(__global float* weight, __global float* varia
                                    float augmented_scale, __global uchar* mask, __global float* margin,
                                    __global float* chroma, __global float* hue)
 {
-    const int pixel = (int)get_global_id(0);
-    if (pixel >= plane) return;
-    float obs[RGBDGMM_MAX_CHANNELS];
-    RGBDGMM_LOAD_COLOUR(colour, pixel, obs);
+    const int first = RGBDGMM_FIRST_PIXEL();
+    if (first >= plane) return;
+    float lanes[RGBDGMM_MAX_CHANNELS][RGBDGMM_LANES];
+    for (int l = 0; l < RGBDGMM_LANES; ++l) {
+        float obs[RGBDGMM_MAX_CHANNELS];
+        RGBDGMM_LOAD_COLOUR(colour, first + l, obs);
 #if RGBDGMM_AUGMENTED
-    float mm;
-    const int reading = RGBDGMM_DEPTH_TO_MM(depth[pixel], &mm);
-    obs[RGBDGMM_COLOUR_CHANNELS - 1] = rgbdgmm_augmented_depth(reading, mm, augmented_scale);
-#else
+        float mm;
+        const int reading = RGBDGMM_DEPTH_TO_MM(depth[first + l], &mm);
+        obs[RGBDGMM_COLOUR_CHANNELS - 1] = rgbdgmm_augmented_depth(reading, mm, augmented_scale);
+#endif
+        for (int c = 0; c < RGBDGMM_COLOUR_CHANNELS; ++c) lanes[c][l] = obs[c];
+    }
+#if !RGBDGMM_AUGMENTED
     (void)depth;
     (void)augmented_scale;
 #endif
-    int label;
-    float m, c, h;
-    rgbdgmm_mixture_update(weight, variance, mean, modes_used, pixel, plane, RGBDGMM_MODES, RGBDGMM_COLOUR_CHANNELS,
-                           obs, 1, p, &label, &m, &c, &h);
-    mask[pixel] = (uchar)label;
-    margin[pixel] = m;
-    chroma[pixel] = c;
-    hue[pixel] = h;
+    rgbdgmm_vf x[RGBDGMM_MAX_CHANNELS];
+    for (int c = 0; c < RGBDGMM_COLOUR_CHANNELS; ++c) x[c] = rgbdgmm_vload(lanes[c]);
+    rgbdgmm_vi label;
+    rgbdgmm_vf m, c, h;
+    rgbdgmm_mixture_update(weight, variance, mean, modes_used, first, plane, RGBDGMM_MODES, RGBDGMM_COLOUR_CHANNELS, x,
+                           rgbdgmm_splati(-1), p, &label, &m, &c, &h);
+    rgbdgmm_vstore_u8(mask + first, label);
+    rgbdgmm_vstore(margin + first, m);
+    rgbdgmm_vstore(chroma + first, c);
+    rgbdgmm_vstore(hue + first, h);
 }
 #endif
 
 #if RGBDGMM_HAS_DEPTH
 /* Depth mixture stage (kernel/pixel.h: rgbdgmm_depth_label for a pixel
- * with no reading). */
+ * with no reading, which keeps its model: its lane does not learn). */
 __kernel void rgbdgmm_depth_stage(__global float* weight, __global float* variance, __global float* mean,
                                   __global uchar* modes_used, __global const RGBDGMM_DEPTH_T* depth, int plane,
                                   rgbdgmm_mixture_params p, __global uchar* mask, __global float* margin)
 {
-    const int pixel = (int)get_global_id(0);
-    if (pixel >= plane) return;
-    float mm;
-    const int reading = RGBDGMM_DEPTH_TO_MM(depth[pixel], &mm);
-    int label = RGBDGMM_LABEL_BACKGROUND;
-    float m = RGBDGMM_MARGIN_NO_READING;
-    float unused_chroma, unused_hue;
-    if (reading)
-        rgbdgmm_mixture_update(weight, variance, mean, modes_used, pixel, plane, RGBDGMM_MODES, 1, &mm, 1, p, &label, &m,
-                               &unused_chroma, &unused_hue);
-    mask[pixel] = (uchar)rgbdgmm_depth_label(reading, label);
-    margin[pixel] = rgbdgmm_depth_margin(reading, m);
+    const int first = RGBDGMM_FIRST_PIXEL();
+    if (first >= plane) return;
+    float mm[RGBDGMM_LANES];
+    int reading[RGBDGMM_LANES];
+    for (int l = 0; l < RGBDGMM_LANES; ++l) reading[l] = RGBDGMM_DEPTH_TO_MM(depth[first + l], &mm[l]) ? -1 : 0;
+    const rgbdgmm_vi update = rgbdgmm_vload(reading);
+    int label[RGBDGMM_LANES];
+    float m[RGBDGMM_LANES];
+    if (rgbdgmm_any(update)) {
+        const rgbdgmm_vf x = rgbdgmm_vload(mm);
+        rgbdgmm_vi label_lanes;
+        rgbdgmm_vf margin_lanes, unused_chroma, unused_hue;
+        rgbdgmm_mixture_update(weight, variance, mean, modes_used, first, plane, RGBDGMM_MODES, 1, &x, update, p,
+                               &label_lanes, &margin_lanes, &unused_chroma, &unused_hue);
+        rgbdgmm_vstore(label, label_lanes);
+        rgbdgmm_vstore(m, margin_lanes);
+    }
+    for (int l = 0; l < RGBDGMM_LANES; ++l) {
+        mask[first + l] = (uchar)rgbdgmm_depth_label(reading[l], label[l]);
+        margin[first + l] = rgbdgmm_depth_margin(reading[l], m[l]);
+    }
 }
 #endif
 

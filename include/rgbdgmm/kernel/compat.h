@@ -50,16 +50,18 @@ typedef std::uint16_t rgbdgmm_u16;
 /* Lanes: the mixture update (mixture.h) runs RGBDGMM_LANES neighbouring
  * pixels side by side, one per lane of a lane vector:
  *   rgbdgmm_vf  RGBDGMM_LANES floats      rgbdgmm_vi  RGBDGMM_LANES ints
- * In OpenCL C a work-item is one pixel, so a lane vector is a plain float or
- * int, and so it is on the host with one lane. Otherwise on the host it is a
- * GCC/Clang vector (vector_size), which the compiler
+ * On the host it is a GCC/Clang vector (vector_size), which the compiler
  * maps onto the target's SIMD registers: 4 lanes for SSE2, 8 with AVX, 16
  * with AVX-512F, unless RGBDGMM_LANES is defined beforehand (to 1, 2, 4, 8
  * or 16; wider than the target's registers works, slowly, and GCC warns
- * with -Wpsabi). Every lane does its own pixel's arithmetic, operation for
- * operation, so the lane count never changes a result: results and states
- * are the same bytes whatever the width (OpenCL's 1 included, which the
- * cross-check tests compare with the host's).
+ * with -Wpsabi). In OpenCL C a work-item runs RGBDGMM_LANES pixels (the
+ * engine's -D define: 1 on GPUs, where the device's own SIMD runs
+ * neighbouring work-items side by side, more on CPU devices such as PoCL's),
+ * and a lane vector is then floatN / intN; with one lane, here or on the
+ * host, a plain float or int. Every lane does its own pixel's arithmetic,
+ * operation for operation, so the lane count never changes a result:
+ * results and states are the same bytes whatever the width (which the
+ * cross-check tests compare).
  *
  * The common subset of the two dialects that kernel/ code keeps to:
  *   - + - * / and comparisons on lane vectors, and a lane vector with a
@@ -70,10 +72,13 @@ typedef std::uint16_t rgbdgmm_u16;
  *     constant with rgbdgmm_splatf / rgbdgmm_splati);
  *   - rgbdgmm_any(mask): whether some lane is set, the only way lanes may
  *     steer control flow (all lanes then take the same branch);
- *   - memory through rgbdgmm_vload / rgbdgmm_vstore_masked and their u8
- *     forms, RGBDGMM_LANES neighbouring values at a time. */
+ *   - memory through rgbdgmm_vload / rgbdgmm_vstore(_masked) and their u8
+ *     forms, RGBDGMM_LANES neighbouring values at a time (in OpenCL C from
+ *     any address space). */
 #ifdef __OPENCL_C_VERSION__
+#ifndef RGBDGMM_LANES
 #define RGBDGMM_LANES 1
+#endif
 #elif !defined(RGBDGMM_LANES)
 #if defined(__AVX512F__)
 #define RGBDGMM_LANES 16
@@ -87,34 +92,53 @@ typedef std::uint16_t rgbdgmm_u16;
 #error "rgbdgmm: RGBDGMM_LANES must be 1, 2, 4, 8 or 16"
 #endif
 
+/* a##n with n's value: lanes16, float16, vload16, ... */
+#define RGBDGMM_LANE_CAT(a, n) a##n
+#define RGBDGMM_LANE_NAME(a, n) RGBDGMM_LANE_CAT(a, n)
+
 #ifndef __OPENCL_C_VERSION__
 /* Host code whose types or loops depend on the lane count sits in an inline
  * namespace of this name, so translation units compiled for different
  * targets (hence lane counts) can be linked into one program. */
-#define RGBDGMM_LANE_ABI_CAT(a, b) a##b
-#define RGBDGMM_LANE_ABI_NAME(n) RGBDGMM_LANE_ABI_CAT(lanes, n)
-#define RGBDGMM_LANE_ABI RGBDGMM_LANE_ABI_NAME(RGBDGMM_LANES)
+#define RGBDGMM_LANE_ABI RGBDGMM_LANE_NAME(lanes, RGBDGMM_LANES)
 #endif
 
 #if RGBDGMM_LANES == 1
-/* One lane, OpenCL's work-item or a one-lane host build: plain scalars (on
- * the host GCC's one-element vectors are avoided: g++ 12 -O3 was seen to
- * mis-handle them). */
+/* One lane, in OpenCL C or a one-lane host build: plain scalars (on the host
+ * GCC's one-element vectors are avoided: g++ 12 -O3 was seen to mis-handle
+ * them). */
 typedef float rgbdgmm_vf;
 typedef int rgbdgmm_vi;
 #define rgbdgmm_splatf(s) ((float)(s))
 #define rgbdgmm_splati(s) ((int)(s))
 #define rgbdgmm_any(mask) ((mask) != 0)
 #define rgbdgmm_vload(p) (*(p))
+#define rgbdgmm_vstore(p, v) (*(p) = (v))
 #define rgbdgmm_vstore_masked(p, mask, v) \
     do {                                   \
         if (mask) *(p) = (v);              \
     } while (0)
 #define rgbdgmm_vload_u8(p) ((int)*(p))
+#define rgbdgmm_vstore_u8(p, v) (*(p) = (rgbdgmm_u8)(v))
 #define rgbdgmm_vstore_u8_masked(p, mask, v) \
     do {                                      \
         if (mask) *(p) = (rgbdgmm_u8)(v);     \
     } while (0)
+#elif defined(__OPENCL_C_VERSION__)
+/* OpenCL C's vectors: comparisons give -1 where true, which select() and
+ * the vector ?: read from the sign bit, any() likewise. */
+typedef RGBDGMM_LANE_NAME(float, RGBDGMM_LANES) rgbdgmm_vf;
+typedef RGBDGMM_LANE_NAME(int, RGBDGMM_LANES) rgbdgmm_vi;
+typedef RGBDGMM_LANE_NAME(uchar, RGBDGMM_LANES) rgbdgmm_vu8;
+#define rgbdgmm_splatf(s) ((rgbdgmm_vf)((float)(s)))
+#define rgbdgmm_splati(s) ((rgbdgmm_vi)((int)(s)))
+#define rgbdgmm_any(mask) any(mask)
+#define rgbdgmm_vload(p) RGBDGMM_LANE_NAME(vload, RGBDGMM_LANES)(0, p)
+#define rgbdgmm_vstore(p, v) RGBDGMM_LANE_NAME(vstore, RGBDGMM_LANES)(v, 0, p)
+#define rgbdgmm_vstore_masked(p, mask, v) rgbdgmm_vstore(p, select(rgbdgmm_vload(p), (v), (mask)))
+#define rgbdgmm_vload_u8(p) RGBDGMM_LANE_NAME(convert_int, RGBDGMM_LANES)(rgbdgmm_vload(p))
+#define rgbdgmm_vstore_u8(p, v) rgbdgmm_vstore(p, RGBDGMM_LANE_NAME(convert_uchar, RGBDGMM_LANES)(v))
+#define rgbdgmm_vstore_u8_masked(p, mask, v) rgbdgmm_vstore_u8(p, select(rgbdgmm_vload_u8(p), (v), (mask)))
 #else
 #if !defined(__GNUC__) && !defined(__clang__)
 #error "rgbdgmm: the host kernels need GCC or Clang vector extensions (vector_size)"
@@ -141,11 +165,11 @@ RGBDGMM_INLINE RGBDGMM_HOT rgbdgmm_vf rgbdgmm_vload(const float* p)
     std::memcpy(&v, p, sizeof v);
     return v;
 }
+RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_vstore(float* p, rgbdgmm_vf v) { std::memcpy(p, &v, sizeof v); }
 /* Stores the lanes whose mask is set; the others keep the bytes they hold. */
 RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_vstore_masked(float* p, rgbdgmm_vi mask, rgbdgmm_vf v)
 {
-    const rgbdgmm_vf out = mask ? v : rgbdgmm_vload(p);
-    std::memcpy(p, &out, sizeof out);
+    rgbdgmm_vstore(p, mask ? v : rgbdgmm_vload(p));
 }
 RGBDGMM_INLINE RGBDGMM_HOT rgbdgmm_vi rgbdgmm_vload_u8(const std::uint8_t* p)
 {
@@ -153,11 +177,16 @@ RGBDGMM_INLINE RGBDGMM_HOT rgbdgmm_vi rgbdgmm_vload_u8(const std::uint8_t* p)
     std::memcpy(&v, p, sizeof v);
     return __builtin_convertvector(v, rgbdgmm_vi);
 }
+/* Stores the low byte of each lane. */
+RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_vstore_u8(std::uint8_t* p, rgbdgmm_vi v)
+{
+    const rgbdgmm_vu8 out = __builtin_convertvector(v, rgbdgmm_vu8);
+    std::memcpy(p, &out, sizeof out);
+}
 /* Stores the low byte of the masked lanes. */
 RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_vstore_u8_masked(std::uint8_t* p, rgbdgmm_vi mask, rgbdgmm_vi v)
 {
-    const rgbdgmm_vu8 out = __builtin_convertvector(mask ? v : rgbdgmm_vload_u8(p), rgbdgmm_vu8);
-    std::memcpy(p, &out, sizeof out);
+    rgbdgmm_vstore_u8(p, mask ? v : rgbdgmm_vload_u8(p));
 }
 #endif
 

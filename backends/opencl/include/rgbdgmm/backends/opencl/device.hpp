@@ -56,6 +56,8 @@ struct DeviceInfo {
     std::string version;       ///< CL_DEVICE_VERSION
     std::string driver;        ///< CL_DRIVER_VERSION
     bool gpu = false;
+    /// CL_DEVICE_PREFERRED_VECTOR_WIDTH_FLOAT: floats per SIMD register.
+    int preferred_float_width = 1;
     /// Round-to-nearest, denormals and correctly rounded divide/sqrt (single precision).
     bool bit_exact = false;
     /// What bit-exact mode lacks here (empty when bit_exact).
@@ -96,6 +98,10 @@ inline std::vector<DeviceInfo> list_devices()
             cl_device_type type = 0;
             check(clGetDeviceInfo(devices[d], CL_DEVICE_TYPE, sizeof type, &type, nullptr), "clGetDeviceInfo");
             info.gpu = (type & CL_DEVICE_TYPE_GPU) != 0;
+            cl_uint width = 1;
+            check(clGetDeviceInfo(devices[d], CL_DEVICE_PREFERRED_VECTOR_WIDTH_FLOAT, sizeof width, &width, nullptr),
+                  "clGetDeviceInfo");
+            info.preferred_float_width = static_cast<int>(width);
             cl_device_fp_config fp = 0;
             check(clGetDeviceInfo(devices[d], CL_DEVICE_SINGLE_FP_CONFIG, sizeof fp, &fp, nullptr), "clGetDeviceInfo");
             if (!(fp & CL_FP_ROUND_TO_NEAREST)) info.missing += "round-to-nearest; ";

@@ -65,6 +65,14 @@ struct OpenCLBackend {
         bool require_bit_exact = true;
         /// Frames that may be in flight in a pipelined engine (at least 1).
         int pipeline_depth = 3;
+        /// Pixels per work-item in the mixture stages, run side by side as
+        /// OpenCL vectors (kernel/compat.h): 0 = the device's choice (its
+        /// preferred float vector width on a CPU device, where work-items
+        /// would otherwise run one pixel at a time; 1 on a GPU), else at most
+        /// 16. The engine takes the largest power of two not above it that
+        /// divides both grids' pixel counts (Engine::lanes()). Never changes
+        /// a result.
+        int lanes = 0;
     };
 
     template <class P>
@@ -80,6 +88,9 @@ struct OpenCLBackend {
             if (options.pipeline_depth < 1)
                 throw std::invalid_argument("rgbdgmm: OpenCLBackend: pipeline_depth = " +
                                             std::to_string(options.pipeline_depth) + "; expected >= 1");
+            if (options.lanes < 0 || options.lanes > 16)
+                throw std::invalid_argument("rgbdgmm: OpenCLBackend: lanes = " + std::to_string(options.lanes) +
+                                            "; expected 0 (the device's choice) to 16");
             const opencl::DeviceInfo info = opencl::choose_device(options.platform, options.device);
             if (!info.bit_exact && options.require_bit_exact)
                 throw std::runtime_error("rgbdgmm: OpenCL device " + info.platform_name + " / " + info.name +
@@ -87,6 +98,7 @@ struct OpenCLBackend {
                                          info.missing +
                                          "); choose another device or set Options::require_bit_exact = false");
             ctx_ = opencl::context_for(info);
+            lanes_ = choose_lanes(options.lanes > 0 ? options.lanes : info.gpu ? 1 : info.preferred_float_width);
             build();
             allocate();
         }
@@ -229,7 +241,7 @@ struct OpenCLBackend {
                              s.colour.device.get(), depth_in, cl_int(plane_), fp.colour, fp.augmented_depth_scale,
                              s.colour_mask.device.get(), s.colour_margin.device.get(), s.colour_chroma.device.get(),
                              s.colour_hue.device.get());
-            launch("colour", k, round_up(static_cast<std::size_t>(plane_), 64), &s.ev_compute,
+            launch("colour", k, mixture_global(plane_), &s.ev_compute,
                    {s.ev_up_colour.get(), P::augmented ? s.ev_up_depth.get() : nullptr});
         }
         /// Stage 2: the depth mixture, on the depth grid.
@@ -239,7 +251,7 @@ struct OpenCLBackend {
             opencl::set_args(k, depth_.weight.get(), depth_.variance.get(), depth_.mean.get(), depth_.modes.get(),
                              depth_in, cl_int(depth_plane_), fp.depth, s.depth_mask.device.get(),
                              s.depth_margin.device.get());
-            launch("depth", k, round_up(static_cast<std::size_t>(depth_plane_), 64), &s.ev_compute,
+            launch("depth", k, mixture_global(depth_plane_), &s.ev_compute,
                    {s.ev_up_depth.get()});
         }
         /// Foreground order: the depth foreground into the colour grid (the
@@ -474,15 +486,32 @@ struct OpenCLBackend {
         bool bit_exact() const { return ctx_->info().bit_exact; }
         const opencl::DeviceInfo& device() const { return ctx_->info(); }
         const std::shared_ptr<opencl::Context>& context() const { return ctx_; }
-        /// The program's build options (the policy's -D defines and the rounding option).
+        /// The program's build options (the policy's -D defines, the lane count and the rounding option).
         const std::string& build_options() const { return build_options_; }
+        /// Pixels per work-item of the mixture stages (Options::lanes).
+        int lanes() const { return lanes_; }
 
     private:
         static std::size_t round_up(std::size_t n, std::size_t m) { return (n + m - 1) / m * m; }
 
+        /// The largest power of two, at most `wanted` and 16, that divides
+        /// both grids' pixel counts, so every work-item's batch is whole.
+        int choose_lanes(int wanted) const
+        {
+            int lanes = 1;
+            while (lanes * 2 <= wanted && lanes * 2 <= 16 && plane_ % (lanes * 2) == 0 && depth_plane_ % (lanes * 2) == 0)
+                lanes *= 2;
+            return lanes;
+        }
+        /// Work-items of a mixture stage over `pixels`: one per batch, in whole groups of 64.
+        std::size_t mixture_global(int pixels) const
+        {
+            return round_up(static_cast<std::size_t>(pixels / lanes_), 64);
+        }
+
         void build()
         {
-            build_options_ = opencl::policy_defines<P>();
+            build_options_ = opencl::policy_defines<P>() + " -DRGBDGMM_LANES=" + std::to_string(lanes_);
             cl_device_fp_config fp = 0;
             opencl::check(clGetDeviceInfo(ctx_->device(), CL_DEVICE_SINGLE_FP_CONFIG, sizeof fp, &fp, nullptr),
                           "clGetDeviceInfo");
@@ -569,6 +598,7 @@ struct OpenCLBackend {
         int width_, height_, plane_;
         int depth_width_, depth_height_, depth_plane_;  ///< the depth mixture's grid
         Options options_;
+        int lanes_ = 1;
         std::shared_ptr<opencl::Context> ctx_;
         std::string build_options_;
         opencl::detail::Kernel colour_kernel_, depth_kernel_, fuse_kernel_;
