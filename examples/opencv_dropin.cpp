@@ -2,6 +2,8 @@
 // masks and background, on any backend built in (here the threaded one).
 //
 //   build/examples/opencv_dropin [video] [frames]   (default: OpenCV's vtest.avi, 100 frames)
+//
+// Exits 77 when the video cannot be opened (the tests' code for "skipped").
 #include <rgbdgmm/opencv/subtractor.hpp>
 
 #include <opencv2/imgcodecs.hpp>
@@ -19,7 +21,7 @@ int main(int argc, char** argv)
     cv::VideoCapture video(path);
     if (!video.isOpened()) {
         std::fprintf(stderr, "cannot open %s\n", path.c_str());
-        return 1;
+        return 77;
     }
     try {
         // Was: cv::Ptr<cv::BackgroundSubtractorMOG2> mog2 = cv::createBackgroundSubtractorMOG2();
