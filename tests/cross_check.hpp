@@ -16,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "rgbdgmm/named_types.hpp"
 #include "rgbdgmm/rgbdgmm.hpp"
 
 namespace xcheck {
@@ -451,11 +452,7 @@ inline bool compare_result(const Result& a, const Result& b, std::string& report
                                             std::make_index_sequence<std::tuple_size_v<Members>>{}) == 0;
 }
 
-/// Calls f(type_tag<P>{}) for each P.
-template <class T>
-struct type_tag {
-    using type = T;
-};
+/// Calls f(type_tag<P>{}) (named_types.hpp) for each P.
 template <class... Ps, class F>
 void for_each_type(F&& f)
 {

@@ -42,6 +42,12 @@
 //     policy's depth layout exactly as Segmenter's register_raw_depth() does
 //     (the layout's from_mm, kernel/pixel.h), and runs
 //     process() on the colour grid with that depth frame.
+//   void set_streams(int streams);
+//     the grid's rows are `streams` equal groups (height % streams == 0),
+//     each the frame of a camera of its own (StreamBatch, stream_batch.hpp):
+//     fusion's frame context (kernel/fusion.h) is then counted per group,
+//     and each group's bytes equal those of an engine of its own. Called
+//     once, before the first frame; without it, one group.
 // The Segmenter passes the same Registration object (never an identity one)
 // on every call, so an engine may keep what it derives from it (the lookup
 // table on a device, scratch buffers). Without these members the host runs
@@ -94,6 +100,12 @@ struct has_registered_raw<
     E, std::void_t<decltype(std::declval<E&>().process_raw_registered(
            std::declval<const FrameInputs&>(), std::declval<const FrameParams&>(), std::declval<const Registration&>(),
            std::declval<Result&>()))>> : std::true_type {};
+
+/// Engines that run several cameras' frames stacked into one grid.
+template <class E, class = void>
+struct has_streams : std::false_type {};
+template <class E>
+struct has_streams<E, std::void_t<decltype(std::declval<E&>().set_streams(1))>> : std::true_type {};
 
 // The required members, each detected on its own so that each gets its message.
 template <class B, class = void>

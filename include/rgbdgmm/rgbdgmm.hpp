@@ -13,4 +13,5 @@
 #include "rgbdgmm/policy.hpp"
 #include "rgbdgmm/state.hpp"
 #include "rgbdgmm/segmenter.hpp"
+#include "rgbdgmm/stream_batch.hpp"
 #include "rgbdgmm/backends/scalar.hpp"

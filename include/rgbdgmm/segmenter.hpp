@@ -23,6 +23,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -48,6 +49,16 @@ enum class RegistrationOrder {
     foreground,  ///< register the depth mixture's foreground (the paper's order)
     raw_depth,   ///< register the raw depth and model it in the colour grid
 };
+
+template <class P, class Backend>
+class StreamBatch;
+
+namespace detail {
+/// Segmenter's grid as `count` frames of height rows stacked (StreamBatch).
+struct StackedStreams {
+    int count;
+};
+}  // namespace detail
 
 template <class P, class Backend>
 class Segmenter {
@@ -259,6 +270,30 @@ public:
 
 private:
     using Engine = typename Backend::template Engine<P>;
+    friend class StreamBatch<P, Backend>;
+
+    /// StreamBatch's model: `stacked.count` frames of width x height, one
+    /// above the other, each a camera with its own frame context.
+    Segmenter(detail::StackedStreams stacked, int width, int height, const Params& params,
+              const typename Backend::Options& options)
+        : width_(checked_size(width, "width")),
+          height_(checked_height(width_, stacked_height(stacked.count, height), "height")), depth_width_(width_),
+          depth_height_(height_), params_(checked(params)), engine_(width_, height_, width_, height_, options)
+    {
+        static_assert(detail::has_streams<Engine>::value,
+                      "rgbdgmm::StreamBatch: the backend's engine has no set_streams (engine_contract.hpp)");
+        engine_.set_streams(stacked.count);
+        allocate_result();
+    }
+    static int stacked_height(int streams, int height)
+    {
+        if (streams < 1) throw std::invalid_argument("rgbdgmm: StreamBatch streams = " + std::to_string(streams) + "; expected >= 1");
+        checked_size(height, "height");
+        if (static_cast<std::int64_t>(streams) * height > std::numeric_limits<int>::max())
+            throw std::invalid_argument("rgbdgmm: StreamBatch of " + std::to_string(streams) + " streams of " +
+                                        std::to_string(height) + " rows is too large");
+        return streams * height;
+    }
 
     static std::optional<Registration> make_registration(const Calibration& c, const RegistrationOptions& o)
     {

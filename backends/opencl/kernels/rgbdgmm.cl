@@ -115,32 +115,39 @@ __kernel void rgbdgmm_depth_stage(__global float* weight, __global float* varian
 /* The policy's rule: RGBDGMM_FUSE(in, state), defined after this file. */
 int rgbdgmm_fuse_by_rule(const rgbdgmm_fusion_input* in, rgbdgmm_fusion_state* state);
 
-/* The frame context's counts, added into counts[0] (colour only) and
- * counts[1] (readings), which the host zeroes first. Work-item i visits
- * pixels i, i + stride, ...: neighbouring items read neighbouring bytes, and
- * one atomic per counter and item suffices. */
+/* The frame context's counts of each stream (the grid's planes hold
+ * streams of stream_plane pixels back to back; one stream but for a
+ * StreamBatch), added into counts[2 s] (colour only) and counts[2 s + 1]
+ * (readings), which the host zeroes first. Work-items come `stride` per
+ * stream; item i of stream s visits its pixels i, i + stride, ...:
+ * neighbouring items read neighbouring bytes, and one atomic per counter and
+ * item suffices. */
 __kernel void rgbdgmm_fusion_count_stage(__global const uchar* colour_mask, __global const float* depth_margin,
-                                         volatile __global uint* counts, int plane, int stride)
+                                         volatile __global uint* counts, int stream_plane, int stride)
 {
+    const int s = (int)get_global_id(0) / stride;
+    const int end = (s + 1) * stream_plane;
     uint colour_only = 0u;
     uint readings = 0u;
-    for (int p = (int)get_global_id(0); p < plane; p += stride)
+    for (int p = s * stream_plane + (int)get_global_id(0) % stride; p < end; p += stride)
         rgbdgmm_fusion_count(p, colour_mask, depth_margin, &colour_only, &readings);
-    if (colour_only) atomic_add(&counts[0], colour_only);
-    if (readings) atomic_add(&counts[1], readings);
+    if (colour_only) atomic_add(&counts[2 * s], colour_only);
+    if (readings) atomic_add(&counts[2 * s + 1], readings);
 }
 
-/* One pixel of fusion, given its depth in mm in the colour grid. */
+/* One pixel of fusion, given its depth in mm in the colour grid; its
+ * stream's counts give the frame's share. */
 RGBDGMM_INLINE void rgbdgmm_fuse_pixel(int pixel, __global const uchar* colour_mask, __global const float* colour_margin,
                                        __global const float* colour_chroma, __global const float* colour_hue,
                                        __global const uchar* depth_mask, __global const float* depth_margin,
-                                       float depth_mm, __global const uint* counts, __global char* counter,
-                                       __global uchar* output, __global uchar* fused)
+                                       float depth_mm, __global const uint* counts, int stream_plane,
+                                       __global char* counter, __global uchar* output, __global uchar* fused)
 {
     rgbdgmm_fusion_input in;
     rgbdgmm_fusion_state state;
+    const int s = pixel / stream_plane;
     rgbdgmm_fusion_load(pixel, colour_mask, colour_margin, colour_chroma, colour_hue, depth_mask, depth_margin, depth_mm,
-                        rgbdgmm_fusion_share(counts[0], counts[1]), counter, output, &in, &state);
+                        rgbdgmm_fusion_share(counts[2 * s], counts[2 * s + 1]), counter, output, &in, &state);
     const int out = rgbdgmm_fuse_by_rule(&in, &state);
     rgbdgmm_fusion_store(pixel, &state, out, counter, output, fused);
 }
@@ -150,14 +157,15 @@ __kernel void rgbdgmm_fuse_stage(__global const uchar* colour_mask, __global con
                                  __global const float* colour_chroma, __global const float* colour_hue,
                                  __global const uchar* depth_mask, __global const float* depth_margin,
                                  __global const RGBDGMM_DEPTH_T* depth, __global const uint* counts,
-                                 __global char* counter, __global uchar* output, __global uchar* fused, int plane)
+                                 int stream_plane, __global char* counter, __global uchar* output,
+                                 __global uchar* fused, int plane)
 {
     const int pixel = (int)get_global_id(0);
     if (pixel >= plane) return;
     float mm;
     RGBDGMM_DEPTH_TO_MM(depth[pixel], &mm);
     rgbdgmm_fuse_pixel(pixel, colour_mask, colour_margin, colour_chroma, colour_hue, depth_mask, depth_margin, mm,
-                       counts, counter, output, fused);
+                       counts, stream_plane, counter, output, fused);
 }
 
 /* Fusion stage after registering the depth foreground: the registered
@@ -166,13 +174,13 @@ __kernel void rgbdgmm_fuse_registered_stage(__global const uchar* colour_mask, _
                                             __global const float* colour_chroma, __global const float* colour_hue,
                                             __global const uchar* depth_mask, __global const float* depth_margin,
                                             __global const float* depth_mm, __global const uint* counts,
-                                            __global char* counter, __global uchar* output, __global uchar* fused,
-                                            int plane)
+                                            int stream_plane, __global char* counter, __global uchar* output,
+                                            __global uchar* fused, int plane)
 {
     const int pixel = (int)get_global_id(0);
     if (pixel >= plane) return;
     rgbdgmm_fuse_pixel(pixel, colour_mask, colour_margin, colour_chroma, colour_hue, depth_mask, depth_margin,
-                       depth_mm[pixel], counts, counter, output, fused);
+                       depth_mm[pixel], counts, stream_plane, counter, output, fused);
 }
 #endif
 

@@ -265,14 +265,15 @@ void mixture_rows(State& s, const FrameInputs& in, const FrameParams& fp, Result
     if constexpr (P::depth_mixture) depth_rows<P>(s, in, fp, out, y0, y1);
 }
 
-/// The frame's share for fusion; 0 when nothing is fused or the rule does
-/// not read it.
+/// The share for fusion of the frame on rows [y0, y1) of the grid; 0 when
+/// nothing is fused or the rule does not read it.
 template <class P>
-float frame_share(const Result& out, int height)
+float frame_share(const Result& out, int y0, int y1)
 {
-    if constexpr (P::counts_frame) return fusion_counts(out, 0, height).share();
+    if constexpr (P::counts_frame) return fusion_counts(out, y0, y1).share();
     (void)out;
-    (void)height;
+    (void)y0;
+    (void)y1;
     return 0.0f;
 }
 
@@ -303,10 +304,15 @@ struct ScalarBackend {
             if constexpr (P::has_colour) scalar::colour_rows<P>(state_, in, fp, out, 0, height_);
             if constexpr (P::depth_mixture) scalar::depth_rows<P>(state_, in, fp, out, 0, state_.depth.height);
         }
+        /// Fusion of each stream's rows with its own frame's share.
         void fuse(const FrameInputs& in, Result& out)
         {
-            scalar::output_rows<P>(state_, in, out, scalar::frame_share<P>(out, height_), 0, height_);
+            const int rows = height_ / streams_;
+            for (int y0 = 0; y0 < height_; y0 += rows)
+                scalar::output_rows<P>(state_, in, out, scalar::frame_share<P>(out, y0, y0 + rows), y0, y0 + rows);
         }
+        /// engine_contract.hpp: the rows as `streams` cameras' frames.
+        void set_streams(int streams) { streams_ = streams; }
         const State& state() const { return state_; }
         void set_state(const State& s) { state_ = s; }
         void clear() { state_.clear(); }
@@ -314,6 +320,7 @@ struct ScalarBackend {
     private:
         State state_;
         int height_;
+        int streams_ = 1;
     };
 };
 

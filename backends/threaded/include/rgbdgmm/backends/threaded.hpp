@@ -245,23 +245,45 @@ struct ThreadedBackend {
         void set_state(const State& s) { state_ = s; }
         void clear() { state_.clear(); }
         int threads() const { return pool_.threads(); }
+        /// engine_contract.hpp: the rows as `streams` cameras' frames.
+        void set_streams(int streams)
+        {
+            streams_ = streams;
+            counts_ = std::vector<std::atomic<unsigned>>(2 * static_cast<std::size_t>(streams));
+            shares_.assign(static_cast<std::size_t>(streams), 0.0f);
+        }
 
     private:
-        /// Fusion on the colour grid's bands, after the frame's counts are
-        /// summed over every band (integers: the sum has no order to keep).
+        /// Fusion on the colour grid's bands, after each stream's counts are
+        /// summed over its bands (integers: the sum has no order to keep).
         void fuse(const FrameInputs& in, Result& out)
         {
-            float share = 0.0f;
             if constexpr (P::counts_frame) {
-                std::atomic<unsigned> colour_only{0}, readings{0};
-                on_bands(height_, [&](int y0, int y1) {
+                for (std::atomic<unsigned>& c : counts_) c.store(0);
+                on_stream_bands([&](int s, int y0, int y1) {
                     const scalar::FusionCounts c = scalar::fusion_counts(out, y0, y1);
-                    colour_only += c.colour_only;
-                    readings += c.readings;
+                    counts_[2 * static_cast<std::size_t>(s)] += c.colour_only;
+                    counts_[2 * static_cast<std::size_t>(s) + 1] += c.readings;
                 });
-                share = rgbdgmm_fusion_share(colour_only.load(), readings.load());
+                for (std::size_t s = 0; s < shares_.size(); ++s)
+                    shares_[s] = rgbdgmm_fusion_share(counts_[2 * s].load(), counts_[2 * s + 1].load());
             }
-            on_bands(height_, [&](int y0, int y1) { scalar::output_rows<P>(state_, in, out, share, y0, y1); });
+            on_stream_bands([&](int s, int y0, int y1) {
+                scalar::output_rows<P>(state_, in, out, shares_[static_cast<std::size_t>(s)], y0, y1);
+            });
+        }
+        /// Runs f(stream, y0, y1) on bands of the colour grid that each lie
+        /// within one stream's rows, all threads, and joins.
+        template <class F>
+        void on_stream_bands(const F& f)
+        {
+            const int rows = height_ / streams_;
+            const int per_stream = std::max(1, std::min(rows, band_count(height_) / streams_));
+            pool_.run(streams_ * per_stream, [&](int b) {
+                const int s = b / per_stream;
+                const int k = b % per_stream;
+                f(s, s * rows + cut(rows, per_stream, k), s * rows + cut(rows, per_stream, k + 1));
+            });
         }
         static int resolve_threads(int requested)
         {
@@ -334,6 +356,9 @@ struct ThreadedBackend {
         int height_;
         Options options_;
         threaded::WorkerPool pool_;
+        int streams_ = 1;
+        std::vector<std::atomic<unsigned>> counts_ = std::vector<std::atomic<unsigned>>(2);  ///< per stream: colour only, readings
+        std::vector<float> shares_ = std::vector<float>(1, 0.0f);                           ///< per stream: the frame's share
         RegistrationPasses passes_;    // registration scratch
         RegisteredDepth registered_;  // raw-depth order: the registered frame
     };

@@ -276,12 +276,12 @@ struct OpenCLBackend {
         {
             const cl_uint zero = 0;
             opencl::check(clEnqueueFillBuffer(compute_.get(), fusion_counts_.get(), &zero, sizeof zero, 0,
-                                              2 * sizeof zero, 0, nullptr, nullptr),
+                                              2 * static_cast<std::size_t>(streams_) * sizeof zero, 0, nullptr, nullptr),
                           "clEnqueueFillBuffer(fusion counts)");
             cl_kernel c = count_kernel_.get();
             opencl::set_args(c, s.colour_mask.device.get(), s.fusion_depth_margin(), fusion_counts_.get(),
-                             cl_int(plane_), cl_int(count_global_));
-            launch("fusion_count", c, count_global_, &s.ev_compute);
+                             cl_int(plane_ / streams_), cl_int(count_stride_));
+            launch("fusion_count", c, count_stride_ * static_cast<std::size_t>(streams_), &s.ev_compute);
         }
         /// Stage 3: fusion (on the registered planes in the foreground order).
         void fuse_stage(Slot& s, cl_mem depth_in)
@@ -290,7 +290,8 @@ struct OpenCLBackend {
             opencl::set_args(k, s.colour_mask.device.get(), s.colour_margin.device.get(), s.colour_chroma.device.get(),
                              s.colour_hue.device.get(), s.fusion_depth_mask(), s.fusion_depth_margin(),
                              s.registered ? s.registered_mm.device.get() : depth_in, fusion_counts_.get(),
-                             fusion_counter_.get(), fusion_output_.get(), s.fused_mask.device.get(), cl_int(plane_));
+                             cl_int(plane_ / streams_), fusion_counter_.get(), fusion_output_.get(),
+                             s.fused_mask.device.get(), cl_int(plane_));
             launch(s.registered ? "fuse_registered" : "fuse", k, round_up(static_cast<std::size_t>(plane_), 64),
                    &s.ev_compute);
         }
@@ -490,6 +491,15 @@ struct OpenCLBackend {
         const std::string& build_options() const { return build_options_; }
         /// Pixels per work-item of the mixture stages (Options::lanes).
         int lanes() const { return lanes_; }
+        /// engine_contract.hpp: the rows as `streams` cameras' frames.
+        void set_streams(int streams)
+        {
+            if (in_flight() != 0)
+                throw std::logic_error("rgbdgmm: OpenCLBackend: set_streams() with frames in flight");
+            streams_ = streams;
+            make_counts();
+            clear();
+        }
 
     private:
         static std::size_t round_up(std::size_t n, std::size_t m) { return (n + m - 1) / m * m; }
@@ -563,9 +573,7 @@ struct OpenCLBackend {
             fusion_counter_ = make_buffer(c, CL_MEM_READ_WRITE, host_state_.fusion_counter.size());
             fusion_output_ = make_buffer(c, CL_MEM_READ_WRITE, host_state_.fusion_output.size());
             dummy_ = make_buffer(c, CL_MEM_READ_ONLY, 4);
-            fusion_counts_ = make_buffer(c, CL_MEM_READ_WRITE, 2 * sizeof(cl_uint));
-            // About 256 pixels per counting work-item, in whole groups of 64.
-            count_global_ = round_up((static_cast<std::size_t>(plane_) + 255) / 256, 64);
+            make_counts();
             clear();
             const std::size_t n = static_cast<std::size_t>(plane_);
             const std::size_t nd = static_cast<std::size_t>(depth_plane_);
@@ -588,6 +596,15 @@ struct OpenCLBackend {
             opencl::check(clFinish(compute_.get()), "clFinish");
         }
 
+        /// The frame context's counts, two per stream, and the counting
+        /// work-items per stream: about 256 pixels each, in whole groups of 64.
+        void make_counts()
+        {
+            fusion_counts_ = opencl::detail::make_buffer(ctx_->get(), CL_MEM_READ_WRITE,
+                                                         2 * static_cast<std::size_t>(streams_) * sizeof(cl_uint));
+            count_stride_ = round_up((static_cast<std::size_t>(plane_ / streams_) + 255) / 256, 64);
+        }
+
         /// Copies a frame row by row into packed staging (stride = width).
         static void pack(const ImageView& v, std::uint8_t* to, std::size_t bpp)
         {
@@ -608,8 +625,9 @@ struct OpenCLBackend {
         opencl::detail::Queue upload_, compute_, download_;
         MixtureBuffers colour_, depth_;
         opencl::detail::Mem fusion_counter_, fusion_output_, dummy_;
-        opencl::detail::Mem fusion_counts_;  ///< the frame context's two counts (rgbdgmm_fusion_count_stage)
-        std::size_t count_global_ = 64;
+        int streams_ = 1;
+        opencl::detail::Mem fusion_counts_;  ///< the frame context's two counts per stream (rgbdgmm_fusion_count_stage)
+        std::size_t count_stride_ = 64;      ///< counting work-items per stream
         std::vector<Slot> slots_;
         std::uint64_t head_ = 0;
         std::uint64_t tail_ = 0;
