@@ -175,6 +175,24 @@ TEST_CASE("load_state: a directory or another non-file is named as such")
     CHECK_THROWS_WITH_AS(load_state("/dev/null"), doctest::Contains("is not a regular file"), std::runtime_error);
 }
 
+TEST_CASE("save_state refuses a path that is not a regular file, and leaves it as it was")
+{
+    auto seg = learned<P3>();
+    const std::string dir = scratch("save_dir");
+    fs::create_directories(dir);
+    CHECK_THROWS_WITH_AS(save_state(seg.state(), dir), doctest::Contains("exists and is not a regular file"),
+                         std::runtime_error);
+    CHECK(fs::is_directory(dir));
+    fs::remove(dir);
+    // A device (the rename would replace the device node itself).
+    if (fs::is_character_file("/dev/null")) {
+        CHECK_THROWS_WITH_AS(save_state(seg.state(), "/dev/null"), doctest::Contains("exists and is not a regular file"),
+                             std::runtime_error);
+        CHECK(fs::is_character_file("/dev/null"));
+        CHECK_FALSE(fs::exists("/dev/null.partial"));
+    }
+}
+
 TEST_CASE("state files record the policy and a checksum; trailing bytes, changed bytes and format 1 are refused")
 {
     auto seg = learned<P3>();

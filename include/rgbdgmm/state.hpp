@@ -379,7 +379,10 @@ inline void read_mixture(StateReader& r, MixtureState& m, const std::string& nam
 }  // namespace detail
 
 /// Writes `s` in the format above, through a temporary file renamed into
-/// place. Throws std::invalid_argument for a state state_problem() refuses.
+/// place. Throws std::invalid_argument for a state state_problem() refuses,
+/// std::runtime_error where the file cannot be written or `path` names
+/// something other than a regular file (a device such as /dev/null, a pipe,
+/// a folder): the rename would put the file in its place.
 inline void save_state(const State& s, const std::string& path)
 {
     if (!detail::host_is_little_endian()) throw std::runtime_error("rgbdgmm: save_state supports little-endian hosts only");
@@ -388,6 +391,11 @@ inline void save_state(const State& s, const std::string& path)
     for (const std::string* name : {&s.policy.colour, &s.policy.depth, &s.policy.fusion})
         if (name->size() > 255)
             throw std::invalid_argument("rgbdgmm: save_state: policy name '" + *name + "' is longer than 255 characters");
+    std::error_code ec;
+    const std::filesystem::file_status there = std::filesystem::status(path, ec);
+    if (std::filesystem::exists(there) && !std::filesystem::is_regular_file(there))
+        throw std::runtime_error("rgbdgmm: cannot write state file " + path +
+                                 ": it exists and is not a regular file (a device, pipe or folder)");
     const std::string tmp = path + ".partial";
     {
         std::ofstream out(tmp, std::ios::binary | std::ios::trunc);

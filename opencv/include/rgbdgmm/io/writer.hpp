@@ -63,6 +63,10 @@ inline void write_image_atomically(const fs::path& path, const cv::Mat& image)
         fail("cannot encode " + path.string() + " (" + type_text(image) + "): " + e.what());
     }
     if (!ok) fail("cannot encode " + path.string() + " (" + type_text(image) + ")");
+    std::error_code status_error;
+    const fs::file_status there = fs::status(path, status_error);
+    if (fs::exists(there) && !fs::is_regular_file(there))  // the rename would replace it
+        fail("cannot write " + path.string() + ": it exists and is not a regular file");
     const fs::path tmp = path.parent_path() / ("." + path.filename().string() + ".tmp");
     {
         std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
