@@ -119,6 +119,9 @@ endif()
 # byte for byte.
 rgbdgmm_add_test(backends test_backends.cpp LIBS rgbdgmm::backends)
 rgbdgmm_add_test(registration_backends test_registration_backends.cpp LIBS rgbdgmm::backends)
+# No operator new inside Segmenter::apply once the first frames are done,
+# on every backend (global operator new replaced by a counting one).
+rgbdgmm_add_test(allocation test_allocation.cpp LIBS rgbdgmm::backends)
 # The other M and every fusion rule: a second translation unit, compiled in parallel.
 target_sources(test_backends PRIVATE test_backends_matrix.cpp test_backends_layouts.cpp)
 # 10^5 frames on 8x8 pixels: the model's invariants after every frame.

@@ -164,6 +164,27 @@ private:
     std::vector<float> depth32_;
 };
 
+/// The Kinect v1 default calibration (calibration.hpp) with both cameras'
+/// intrinsics scaled to width x height (focal lengths and principal points
+/// per axis; distortion, rotation and translation unchanged): the same rig
+/// at another frame size, for runs of registration at any size.
+inline Calibration kinect_v1_scaled(int width, int height)
+{
+    Calibration c = kinect_v1_calibration();
+    for (Intrinsics* cam : {&c.colour, &c.depth}) {
+        const double sx = static_cast<double>(width) / cam->width;
+        const double sy = static_cast<double>(height) / cam->height;
+        cam->width = width;
+        cam->height = height;
+        cam->fx *= sx;
+        cam->cx *= sx;
+        cam->fy *= sy;
+        cam->cy *= sy;
+    }
+    validate(c);
+    return c;
+}
+
 /// Result planes for a policy, allocated as the front end does.
 template <class P>
 Result make_result(int w, int h)

@@ -53,24 +53,27 @@ struct ImageView {
 /// view of `expected` pixels, `width` x `height`, with a possible stride.
 inline void check_view(const ImageView& v, const PixelFormat& expected, int width, int height, const char* what)
 {
-    const std::string prefix = std::string("rgbdgmm: ") + what + " frame: ";
-    const std::string wanted = std::string(to_string(expected)) + ", " + std::to_string(width) + "x" + std::to_string(height);
-    if (v.data == nullptr) throw std::invalid_argument(prefix + "null data pointer; expected " + wanted);
+    // Checked every frame: the message's text is made only when it is thrown.
+    const auto prefix = [&] { return std::string("rgbdgmm: ") + what + " frame: "; };
+    const auto wanted = [&] {
+        return std::string(to_string(expected)) + ", " + std::to_string(width) + "x" + std::to_string(height);
+    };
+    if (v.data == nullptr) throw std::invalid_argument(prefix() + "null data pointer; expected " + wanted());
     if (v.width <= 0 || v.height <= 0)
-        throw std::invalid_argument(prefix + "empty (" + std::to_string(v.width) + "x" + std::to_string(v.height) +
-                                    "); expected " + wanted);
+        throw std::invalid_argument(prefix() + "empty (" + std::to_string(v.width) + "x" + std::to_string(v.height) +
+                                    "); expected " + wanted());
     if (v.format != expected)
-        throw std::invalid_argument(prefix + "got " + to_string(v.format) + "; expected " + wanted);
+        throw std::invalid_argument(prefix() + "got " + to_string(v.format) + "; expected " + wanted());
     if (v.width != width || v.height != height)
-        throw std::invalid_argument(prefix + "got " + std::to_string(v.width) + "x" + std::to_string(v.height) +
-                                    "; expected " + wanted + " (the size the model was built with)");
+        throw std::invalid_argument(prefix() + "got " + std::to_string(v.width) + "x" + std::to_string(v.height) +
+                                    "; expected " + wanted() + " (the size the model was built with)");
     const std::ptrdiff_t packed = static_cast<std::ptrdiff_t>(width) * static_cast<std::ptrdiff_t>(bytes_per_pixel(expected));
     if (v.stride != 0 && v.stride < packed)
-        throw std::invalid_argument(prefix + "row stride " + std::to_string(v.stride) + " bytes is shorter than a row (" +
+        throw std::invalid_argument(prefix() + "row stride " + std::to_string(v.stride) + " bytes is shorter than a row (" +
                                     std::to_string(packed) + " bytes)");
     if (v.stride % static_cast<std::ptrdiff_t>(element_size(expected)) != 0 ||
         reinterpret_cast<std::uintptr_t>(v.data) % element_size(expected) != 0)
-        throw std::invalid_argument(prefix + "data or row stride (" + std::to_string(v.stride) +
+        throw std::invalid_argument(prefix() + "data or row stride (" + std::to_string(v.stride) +
                                     " bytes) not aligned to its " + std::to_string(element_size(expected)) +
                                     "-byte elements");
 }

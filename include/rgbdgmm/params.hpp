@@ -131,7 +131,9 @@ inline void validate(const MixtureParams& p, const std::string& stream)
 
 inline void validate_learning_rate(double lr)
 {
-    detail::require(!std::isnan(lr) && lr <= 1.0, "learningRate", "negative (automatic) or in [0, 1]", lr);
+    // Checked every frame: the message's strings are made only on failure.
+    if (!std::isnan(lr) && lr <= 1.0) return;
+    detail::require(false, "learningRate", "negative (automatic) or in [0, 1]", lr);
 }
 
 inline void validate(const Params& p)

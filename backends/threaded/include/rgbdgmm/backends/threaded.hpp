@@ -56,6 +56,24 @@ namespace rgbdgmm {
 
 namespace threaded {
 
+/// What WorkerPool::run calls for each band: a reference to the caller's
+/// callable (a pointer to it and a function that calls it), which lives
+/// until run() returns. std::function would copy the callable, onto the heap
+/// when its captures outgrow the small buffer: every frame, for the
+/// backend's lambdas.
+class BandJob {
+public:
+    template <class F, class = std::enable_if_t<!std::is_same_v<std::decay_t<F>, BandJob>>>
+    BandJob(const F& f) : callable_(&f), call_([](const void* c, int band) { (*static_cast<const F*>(c))(band); })
+    {
+    }
+    void operator()(int band) const { call_(callable_, band); }
+
+private:
+    const void* callable_;
+    void (*call_)(const void*, int);
+};
+
 /// A fixed set of threads that run band jobs; created once, reused for every
 /// frame. run() hands out bands [0, bands) to the workers and the calling
 /// thread, and returns when every band is done.
@@ -97,7 +115,7 @@ public:
 
     /// Calls job(b) once for every b in [0, bands), spread over the threads.
     /// job must not throw.
-    void run(int bands, const std::function<void(int)>& job)
+    void run(int bands, BandJob job)
     {
         if (bands <= 0) return;
         if (threads_ == 1 || bands == 1) {
@@ -129,7 +147,7 @@ private:
         wake_.notify_all();
         for (std::thread& t : workers_) t.join();
     }
-    void take_bands(const std::function<void(int)>& job, int bands)
+    void take_bands(const BandJob& job, int bands)
     {
         for (int b = next_.fetch_add(1); b < bands; b = next_.fetch_add(1)) job(b);
     }
@@ -137,7 +155,7 @@ private:
     {
         std::uint64_t seen = 0;
         for (;;) {
-            const std::function<void(int)>* job;
+            const BandJob* job;
             int bands;
             {
                 std::unique_lock<std::mutex> lock(mutex_);
@@ -160,7 +178,7 @@ private:
     std::mutex mutex_;
     std::condition_variable wake_;
     std::condition_variable done_;
-    const std::function<void(int)>* job_ = nullptr;
+    const BandJob* job_ = nullptr;
     int bands_ = 0;
     int busy_ = 0;
     std::uint64_t generation_ = 0;

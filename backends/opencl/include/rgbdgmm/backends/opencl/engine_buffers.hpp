@@ -7,6 +7,7 @@
 // between backends unchanged.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -70,7 +71,7 @@ struct Slot {
     bool busy = false;
     bool registered = false;  ///< this frame downloads the registered planes
 
-    std::vector<Staged*> outputs()
+    std::array<Staged*, 10> outputs()  // an array: download() asks for it every frame
     {
         return {&colour_mask, &colour_margin,  &colour_chroma,   &colour_hue,       &depth_mask,
                 &depth_margin, &fused_mask,    &registered_mm,   &registered_mask, &registered_margin};
