@@ -1,6 +1,7 @@
-# Frames per second of every backend at 640x480 (colour, depth, fused), and
-# OpenCV's MOG2 on the same colour frames for comparison:
-#   cmake --build <build> --target bench_backends && <build>/bench/bench_backends
+# Frames per second of every backend per stream combination and frame size,
+# OpenCV's MOG2 on the same frames, memory bandwidth; --summary sets ours
+# beside OpenCV's (bench/README.md):
+#   cmake --build <build> --target bench_backends && <build>/bench/bench_backends --summary
 find_package(benchmark QUIET)
 if(NOT benchmark_FOUND)
     message(STATUS "rgbdgmm: Google Benchmark not found; bench/ skipped")
