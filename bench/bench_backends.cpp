@@ -16,8 +16,8 @@
 //   fused_list1          fused with List 1 (Hysteresis<3>), 640x480 only
 // Threaded rows run with 1, 2 and all hardware threads (threaded1, threaded2,
 // threaded); OpenCL's apply() rows are opencl_sync, its pipelined
-// (submit/receive) rows opencl_pipelined. Each run learns Warmup frames,
-// then times one frame per iteration.
+// (submit/receive) rows opencl_pipelined. Each run learns warmup_frames()
+// frames (60 up to 640x480), then times one frame per iteration.
 //
 // OpenCV rows on the same frames, nmixtures = 5, MOG2's defaults otherwise
 // (shadows on, as ours), default threads:
@@ -80,7 +80,15 @@ using bench::Colour;
 using bench::Depth;
 using bench::Fused;
 using bench::FusedList1;
-using bench::Warmup;
+
+/// Frames learned before timing: Warmup up to 640x480, fewer above (at
+/// least 10), enough for every pixel's modes to fill while a run at
+/// 1920x1080 on the scalar backend stays within seconds.
+std::uint64_t warmup_frames(double pixels)
+{
+    const double frames = bench::Warmup * 640.0 * 480.0 / pixels;
+    return static_cast<std::uint64_t>(std::clamp(frames, 10.0, static_cast<double>(bench::Warmup)));
+}
 
 struct Size {
     int w, h;
@@ -367,7 +375,7 @@ void set_counters(benchmark::State& st, Size s, const FrameRunner& r, double sec
     st.counters["fraction_of_memcpy"] = gbps / memcpy_gbps();
 }
 
-/// One row: Warmup frames learned, then one frame per iteration.
+/// One row: warmup_frames() learned, then one frame per iteration.
 void BM_Row(benchmark::State& st, Size s, const RunnerFactory& make)
 {
     memcpy_gbps();
@@ -379,7 +387,7 @@ void BM_Row(benchmark::State& st, Size s, const RunnerFactory& make)
         return;
     }
     std::uint64_t i = 0;
-    for (; i < static_cast<std::uint64_t>(Warmup); ++i) r->frame(i);
+    for (; i < warmup_frames(s.pixels()); ++i) r->frame(i);
     const auto t0 = Clock::now();
     for (auto _ : st) r->frame(i++);
     const double elapsed = seconds(Clock::now() - t0);
@@ -408,7 +416,7 @@ void BM_Pair(benchmark::State& st, Size s, const RunnerFactory& ours, const Runn
         return;
     }
     std::uint64_t i = 0;
-    for (; i < static_cast<std::uint64_t>(Warmup); ++i) {
+    for (; i < warmup_frames(s.pixels()); ++i) {
         a->frame(i);
         b->frame(i);
     }
@@ -463,7 +471,7 @@ void BM_RegistrationCost(benchmark::State& st, RegistrationOrder order, typename
     OurRunner<Fused, Backend> fused(s, nullptr, options);
     OurRunner<Fused, Backend> registered(s, &order, options);
     std::uint64_t i = 0;
-    for (; i < static_cast<std::uint64_t>(Warmup); ++i) {
+    for (; i < warmup_frames(s.pixels()); ++i) {
         depth.frame(i);
         fused.frame(i);
         registered.frame(i);
@@ -496,7 +504,7 @@ void BM_HostRegistration(benchmark::State& st, bool foreground_order)
     const int w = f.width(), h = f.height();
     Registration reg(kinect_v1_calibration());
     Segmenter<Depth, ScalarBackend> seg(w, h);
-    for (int i = 0; i < Warmup; ++i) seg.apply(f.depth(static_cast<std::uint64_t>(i)));
+    for (std::uint64_t i = 0; i < warmup_frames(static_cast<double>(w) * h); ++i) seg.apply(f.depth(i));
     std::vector<float> mm(static_cast<std::size_t>(w) * h), out_mm(mm.size()), out_margin(mm.size());
     std::vector<std::uint8_t> out_label(mm.size());
     std::uint64_t i = 0;
