@@ -1,0 +1,115 @@
+// What the two elements share: their properties (one list, installed on
+// both classes), the checks start() makes, the state and calibration files,
+// and the one way an exception becomes a GStreamer error on the bus.
+#pragma once
+
+#include "gst_headers.hpp"
+
+#include <rgbdgmm/calibration.hpp>
+#include <rgbdgmm/params.hpp>
+#include <rgbdgmm/state.hpp>
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+namespace rgbdgmm_gst {
+
+/// The property values, as set by the application (read under the object lock).
+struct Settings {
+    std::string backend = "scalar";
+    int mixtures = 5;
+    int history = 500;
+    double var_threshold = 16.0;
+    bool detect_shadows = true;
+    double learning_rate = -1.0;
+    std::string state_file;
+    std::string fusion;       ///< rgbdgmmrgbd only; set to the default rule by the constructor
+    std::string calibration;  ///< rgbdgmmrgbd only; empty = depth already registered to colour
+
+    Settings();
+    /// The library's parameters: the defaults (the tool's, without --params)
+    /// with history for both mixtures and the colour mixture's varThreshold
+    /// and detectShadows from the properties.
+    rgbdgmm::Params params() const;
+};
+
+enum PropertyId : guint {
+    PROP_0,
+    PROP_BACKEND,
+    PROP_MIXTURES,
+    PROP_HISTORY,
+    PROP_VAR_THRESHOLD,
+    PROP_DETECT_SHADOWS,
+    PROP_LEARNING_RATE,
+    PROP_STATE_FILE,
+    PROP_FUSION,       // rgbdgmmrgbd only
+    PROP_CALIBRATION,  // rgbdgmmrgbd only
+};
+
+/// Installs the properties on an element class; `rgbd` adds fusion and calibration.
+void install_properties(GObjectClass* klass, bool rgbd);
+/// GObject's set/get_property for the ids above (under the object lock).
+void set_property(GObject* object, Settings& s, guint id, const GValue* value, GParamSpec* pspec);
+void get_property(GObject* object, const Settings& s, guint id, GValue* value, GParamSpec* pspec);
+
+/// What went wrong, as GStreamer's error domains see it.
+enum class ErrorKind { settings, read, write, format, failed };
+
+/// An error with its kind; any other std::exception posts as `failed`.
+class ElementError : public std::runtime_error {
+public:
+    ElementError(ErrorKind kind, const std::string& what) : std::runtime_error(what), kind_(kind) {}
+    ErrorKind kind() const { return kind_; }
+
+private:
+    ErrorKind kind_;
+};
+
+/// GST_ELEMENT_ERROR on the bus with `text` as the message.
+void post_error(GstElement* element, ErrorKind kind, const std::string& text);
+void post_warning(GstElement* element, const std::string& text);
+
+/// Runs f; an exception becomes an error on the bus and the result false.
+/// Every entry from GStreamer into C++ goes through here: nothing escapes into C.
+template <class F>
+bool guarded(GstElement* element, F&& f) noexcept
+{
+    try {
+        f();
+        return true;
+    } catch (const ElementError& e) {
+        post_error(element, e.kind(), e.what());
+    } catch (const std::exception& e) {
+        post_error(element, ErrorKind::failed, e.what());
+    } catch (...) {
+        post_error(element, ErrorKind::failed, "rgbdgmm: unknown error");
+    }
+    return false;
+}
+
+/// Throws ElementError(settings) naming the first bad property value:
+/// backend not built in, mixtures not 3 or 5, a parameter out of range,
+/// (rgbd) an unknown fusion rule.
+void check(const Settings& s, bool rgbd);
+/// Only the properties that may change while playing (history,
+/// var-threshold, detect-shadows, learning-rate).
+void check_live(const Settings& s);
+
+/// The state in `path` when the file exists; nothing for an empty path or a
+/// missing file. A file that exists but cannot be read throws ElementError(read).
+std::optional<rgbdgmm::State> load_state_if_present(const std::string& path);
+/// Writes `s` to `path`; ElementError(write) on failure.
+void save_state_file(const rgbdgmm::State& s, const std::string& path);
+/// The calibration in `path` (read_calibration's YAML); nothing for an empty
+/// path. Unreadable or invalid, or depth not in millimetres: ElementError(read).
+std::optional<rgbdgmm::Calibration> load_calibration(const std::string& path);
+
+/// The output mask: 255 where the library's byte is foreground (> 127), else
+/// 0, so shadows (127) count as background, as the tool's written masks.
+void write_binary_mask(const std::uint8_t* mask, int width, int height, std::uint8_t* out, int out_stride);
+
+/// "WxH".
+std::string size_text(int width, int height);
+
+}  // namespace rgbdgmm_gst
