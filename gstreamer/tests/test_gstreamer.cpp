@@ -1,0 +1,467 @@
+// The GStreamer plugin against the tool: the README's gst-launch-1.0
+// pipelines on a synthetic SBM sequence, their masks compared pixel for pixel
+// with `rgbdgmm segment`'s on the same frames, on every backend; the
+// missing-depth policy, the state file and size changes; and the errors, in
+// process through gst_parse_launch and the bus.
+#include <doctest/doctest.h>
+
+#include <rgbdgmm/io/synth.hpp>
+#include <rgbdgmm/io/writer.hpp>
+#include <rgbdgmm/synth/scene.hpp>
+
+#include <gst/gst.h>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#if !defined(RGBDGMM_TOOL) || !defined(RGBDGMM_GST_PLUGIN_DIR) || !defined(RGBDGMM_GST_LAUNCH) || \
+    !defined(RGBDGMM_BACKEND_NAMES)
+#error "the test needs the tool, the plugin folder, gst-launch-1.0 and the backend names"
+#endif
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// 62 columns: BGR rows of 186 bytes, which GStreamer pads to 188, and GRAY8
+// rows of 62, padded to 64; the strides are exercised on every frame.
+constexpr int width = 62, height = 46, frames = 16;
+
+struct ScratchCleanup {
+    fs::path dir;
+    ~ScratchCleanup()
+    {
+        std::error_code ec;
+        if (!dir.empty()) fs::remove_all(dir, ec);
+    }
+};
+
+fs::path scratch()
+{
+    static ScratchCleanup cleanup;
+    static const fs::path dir = [] {
+        const fs::path d = fs::temp_directory_path() / ("rgbdgmm_test_gstreamer_" + std::to_string(::getpid()));
+        fs::remove_all(d);
+        fs::create_directories(d);
+        cleanup.dir = d;
+        return d;
+    }();
+    return dir;
+}
+
+/// The plugin from the build tree and a registry of this test's own.
+const std::string& gst_env()
+{
+    static const std::string env = [] {
+        const std::string registry = (scratch() / "registry.bin").string();
+        ::setenv("GST_PLUGIN_PATH", RGBDGMM_GST_PLUGIN_DIR, 1);
+        ::setenv("GST_REGISTRY", registry.c_str(), 1);
+        gst_init(nullptr, nullptr);
+        return "GST_PLUGIN_PATH='" + std::string(RGBDGMM_GST_PLUGIN_DIR) + "' GST_REGISTRY='" + registry + "'";
+    }();
+    return env;
+}
+
+std::vector<std::string> backends()
+{
+    std::vector<std::string> out;
+    std::stringstream ss(RGBDGMM_BACKEND_NAMES);
+    for (std::string b; std::getline(ss, b, ',');) out.push_back(b);
+    return out;
+}
+
+const std::vector<std::string> fusion_rules = {"list1", "veto", "margin", "chroma"};
+
+std::string read_text(const fs::path& p)
+{
+    std::ifstream f(p, std::ios::binary);
+    std::ostringstream os;
+    os << f.rdbuf();
+    return os.str();
+}
+
+struct Run {
+    int status = -1;
+    std::string err;
+};
+
+Run shell(const std::string& cmd)
+{
+    static int counter = 0;
+    const fs::path err = scratch() / ("stderr" + std::to_string(counter++) + ".txt");
+    const int raw = std::system((cmd + " >/dev/null 2>'" + err.string() + "'").c_str());
+    return Run{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, read_text(err)};
+}
+
+Run gst_launch(const std::string& pipeline)
+{
+    return shell(gst_env() + " '" + RGBDGMM_GST_LAUNCH + "' -q " + pipeline);
+}
+
+Run tool(const std::string& args) { return shell("'" + std::string(RGBDGMM_TOOL) + "' " + args); }
+
+/// An SBM folder (input/in%06d.png, depth/d%06d.png), frames numbered from 1
+/// as the README's multifilesrc index=1 reads them. With `hold_after` > 0 the
+/// depth frames after it repeat that one: what rgbdgmmrgbd fuses when the
+/// depth stream ends early.
+fs::path write_sequence(const std::string& name, int hold_after = 0)
+{
+    const fs::path dir = scratch() / name;
+    rgbdgmm::synth::SceneConfig cfg;
+    cfg.preset = "ordinary";
+    cfg.width = width;
+    cfg.height = height;
+    cfg.frames = frames;
+    cfg.registered = true;
+    const rgbdgmm::synth::Scene scene(cfg);
+    rgbdgmm::io::SbmWriter writer(dir);
+    rgbdgmm::synth::SyntheticFrame held;
+    for (int i = 0; i < frames; ++i) {
+        const rgbdgmm::synth::SyntheticFrame f = scene.render(i);
+        if (hold_after == 0 || i < hold_after) held = f;
+        writer.write(i + 1, rgbdgmm::io::to_mats(f).colour, rgbdgmm::io::to_mats(held).depth);
+    }
+    return dir;
+}
+
+const fs::path& sequence()
+{
+    static const fs::path dir = write_sequence("seq");
+    return dir;
+}
+
+/// A path as a pipeline description names it: the shell and gst_parse_launch
+/// both take it bare, so it must hold no blank or quote (the scratch folder's do not).
+std::string q(const fs::path& p)
+{
+    const std::string s = p.string();
+    REQUIRE_MESSAGE(s.find_first_of(" \t'\"\\") == std::string::npos, s);
+    return s;
+}
+
+std::string colour_branch(const fs::path& seq, const std::string& extra = "")
+{
+    return "multifilesrc location=" + q(seq / "input" / "in%06d.png") + " index=1 " + extra +
+           " caps=image/png,framerate=30/1 ! pngdec ! videoconvert ! video/x-raw,format=BGR";
+}
+
+std::string depth_branch(const fs::path& seq, const std::string& extra = "")
+{
+    return "multifilesrc location=" + q(seq / "depth" / "d%06d.png") + " index=1 " + extra +
+           " caps=image/png,framerate=30/1 ! pngdec ! videoconvert ! video/x-raw,format=GRAY16_LE";
+}
+
+/// Writes masks into `out` (created here: multifilesink makes no folders).
+std::string mask_sink(const fs::path& out, int first = 1)
+{
+    fs::create_directories(out);
+    return "videoconvert ! video/x-raw,format=GRAY8 ! pngenc ! multifilesink location=" + q(out / "bin%06d.png") +
+           " index=" + std::to_string(first);
+}
+
+/// The README's two pipelines.
+std::string segment_pipeline(const fs::path& seq, const fs::path& out, const std::string& props)
+{
+    return colour_branch(seq) + " ! rgbdgmmsegment " + props + " ! " + mask_sink(out);
+}
+
+std::string rgbd_pipeline(const fs::path& seq, const fs::path& out, const std::string& props,
+                          const std::string& depth_extra = "")
+{
+    return "rgbdgmmrgbd name=m " + props + " ! " + mask_sink(out) + "  " + colour_branch(seq) + " ! m.colour  " +
+           depth_branch(seq, depth_extra) + " ! m.depth";
+}
+
+/// Masks first..last of two folders: each present, 8-bit one channel, equal pixel for pixel.
+void check_same_masks(const fs::path& expected, const fs::path& got, int first = 1, int last = frames)
+{
+    int foreground = 0;
+    for (int n = first; n <= last; ++n) {
+        char name[32];
+        std::snprintf(name, sizeof name, "bin%06d.png", n);
+        const cv::Mat e = cv::imread((expected / name).string(), cv::IMREAD_UNCHANGED);
+        const cv::Mat g = cv::imread((got / name).string(), cv::IMREAD_UNCHANGED);
+        INFO("mask ", name, " of ", got.string());
+        REQUIRE(!e.empty());
+        REQUIRE(!g.empty());
+        REQUIRE(g.type() == CV_8UC1);
+        REQUIRE(g.size() == e.size());
+        CHECK(cv::countNonZero(e != g) == 0);
+        CHECK(cv::countNonZero((g != 0) & (g != 255)) == 0);
+        foreground += cv::countNonZero(g);
+    }
+    CHECK(foreground > 0);  // the scene moves: masks of all background would prove little
+    char after[32];
+    std::snprintf(after, sizeof after, "bin%06d.png", last + 1);
+    CHECK(!fs::exists(got / after));
+}
+
+/// The tool's masks for the sequence: modality rgb, or fused with `fusion`.
+fs::path tool_masks(const fs::path& seq, const std::string& backend, const std::string& modality,
+                    const std::string& fusion = "")
+{
+    const fs::path out = scratch() / ("tool_" + seq.filename().string() + "_" + backend + "_" + modality + fusion);
+    if (fs::exists(out)) return out;
+    const Run r = tool("segment --quiet --input " + q(seq) + " --out " + q(out) + " --backend " + backend +
+                       " --modality " + modality + (fusion.empty() ? "" : " --fusion " + fusion));
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    return out;
+}
+
+/// What a pipeline run in process posted: its first error or warning texts, and whether it ended.
+struct BusLog {
+    bool parsed = false, eos = false, error = false;
+    std::string errors, warnings;
+};
+
+BusLog run_in_process(const std::string& description)
+{
+    gst_env();
+    BusLog log;
+    GError* parse_error = nullptr;
+    GstElement* pipeline = gst_parse_launch(description.c_str(), &parse_error);
+    if (parse_error) {
+        log.errors = parse_error->message;
+        g_error_free(parse_error);
+        if (pipeline) gst_object_unref(pipeline);
+        return log;
+    }
+    log.parsed = true;
+    GstBus* bus = gst_element_get_bus(pipeline);
+    gst_element_set_state(pipeline, GST_STATE_PLAYING);
+    for (;;) {
+        GstMessage* m = gst_bus_timed_pop_filtered(bus, 60 * GST_SECOND,
+                                                   static_cast<GstMessageType>(GST_MESSAGE_ERROR | GST_MESSAGE_EOS |
+                                                                               GST_MESSAGE_WARNING));
+        if (!m) {
+            log.errors += "(timed out: the pipeline stalled)";
+            log.error = true;
+            break;
+        }
+        const GstMessageType type = GST_MESSAGE_TYPE(m);
+        if (type == GST_MESSAGE_WARNING || type == GST_MESSAGE_ERROR) {
+            GError* e = nullptr;
+            gchar* debug = nullptr;
+            if (type == GST_MESSAGE_WARNING)
+                gst_message_parse_warning(m, &e, &debug);
+            else
+                gst_message_parse_error(m, &e, &debug);
+            (type == GST_MESSAGE_WARNING ? log.warnings : log.errors) += std::string(e->message) + "\n";
+            g_error_free(e);
+            g_free(debug);
+        }
+        const bool done = type != GST_MESSAGE_WARNING;
+        log.eos = type == GST_MESSAGE_EOS;
+        log.error = log.error || type == GST_MESSAGE_ERROR;
+        gst_message_unref(m);
+        if (done) break;
+    }
+    gst_element_set_state(pipeline, GST_STATE_NULL);
+    gst_object_unref(bus);
+    gst_object_unref(pipeline);
+    return log;
+}
+
+/// The pipeline fails with an error whose text holds `text`, and nothing hangs.
+void check_refused(const std::string& description, const std::string& text)
+{
+    const BusLog log = run_in_process(description);
+    INFO(description);
+    INFO("errors: ", log.errors);
+    CHECK(!log.eos);
+    CHECK(log.errors.find(text) != std::string::npos);
+}
+
+int count_files(const fs::path& dir)
+{
+    int n = 0;
+    for (const auto& e : fs::directory_iterator(dir)) n += e.is_regular_file();
+    return n;
+}
+
+}  // namespace
+
+TEST_CASE("gstreamer: rgbdgmmsegment gives the tool's masks on every backend")
+{
+    for (const std::string& backend : backends()) {
+        CAPTURE(backend);
+        const fs::path out = scratch() / ("gst_segment_" + backend);
+        const Run r = gst_launch(segment_pipeline(sequence(), out, "backend=" + backend));
+        INFO(r.err);
+        REQUIRE(r.status == 0);
+        check_same_masks(tool_masks(sequence(), backend, "rgb"), out);
+    }
+}
+
+TEST_CASE("gstreamer: rgbdgmmrgbd gives the tool's fused masks, default fusion on every backend, every rule on scalar")
+{
+    for (const std::string& backend : backends()) {
+        CAPTURE(backend);
+        const fs::path out = scratch() / ("gst_rgbd_" + backend);
+        const Run r = gst_launch(rgbd_pipeline(sequence(), out, "backend=" + backend));
+        INFO(r.err);
+        REQUIRE(r.status == 0);
+        check_same_masks(tool_masks(sequence(), backend, "fused"), out);
+    }
+    for (const std::string& rule : fusion_rules) {
+        CAPTURE(rule);
+        const fs::path out = scratch() / ("gst_rgbd_scalar_" + rule);
+        const Run r = gst_launch(rgbd_pipeline(sequence(), out, "fusion=" + rule + " mixtures=3"));
+        INFO(r.err);
+        REQUIRE(r.status == 0);
+        const fs::path expected = scratch() / ("tool_fused3_" + rule);
+        const Run t = tool("segment --quiet --input " + q(sequence()) + " --out " + q(expected) + " --mixtures 3 --fusion " +
+                           rule);
+        INFO(t.err);
+        REQUIRE(t.status == 0);
+        check_same_masks(expected, out);
+    }
+}
+
+TEST_CASE("gstreamer: a depth stream that ends early: the last depth frame is held, one mask per colour frame")
+{
+    // Depth frames 1..6 only; the tool's sequence repeats depth frame 6 after it.
+    const fs::path held = write_sequence("seq_held", 6);
+    const fs::path out = scratch() / "gst_rgbd_held";
+    const Run r = gst_launch(rgbd_pipeline(sequence(), out, "", "stop-index=6"));
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    check_same_masks(tool_masks(held, "scalar", "fused"), out);
+    // Holding changes the masks, so the comparison tells the policy apart.
+    bool differs = false;
+    for (int n = 7; n <= frames && !differs; ++n) {
+        char name[32];
+        std::snprintf(name, sizeof name, "bin%06d.png", n);
+        const cv::Mat a = cv::imread((tool_masks(held, "scalar", "fused") / name).string(), cv::IMREAD_UNCHANGED);
+        const cv::Mat b = cv::imread((tool_masks(sequence(), "scalar", "fused") / name).string(), cv::IMREAD_UNCHANGED);
+        differs = cv::countNonZero(a != b) > 0;
+    }
+    CHECK(differs);
+}
+
+TEST_CASE("gstreamer: state-file saved at end of stream and loaded at start continues the model")
+{
+    const fs::path state = scratch() / "segment.state";
+    const fs::path out = scratch() / "gst_state";
+    // Frames 1..8 save the model; frames 9..16 start from it.
+    Run r = gst_launch(colour_branch(sequence(), "stop-index=8") + " ! rgbdgmmsegment state-file=" + q(state) + " ! " +
+                       mask_sink(out));
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    REQUIRE(fs::is_regular_file(state));
+    fs::remove_all(out);
+    r = gst_launch("multifilesrc location=" + q(sequence() / "input" / "in%06d.png") +
+                   " index=9 caps=image/png,framerate=30/1 ! pngdec ! videoconvert ! video/x-raw,format=BGR ! "
+                   "rgbdgmmsegment state-file=" + q(state) + " ! " + mask_sink(out, 9));
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    check_same_masks(tool_masks(sequence(), "scalar", "rgb"), out, 9, frames);
+
+    // The same for the RGB-D element.
+    const fs::path rgbd_state = scratch() / "rgbd.state";
+    const fs::path rgbd_out = scratch() / "gst_rgbd_state";
+    r = gst_launch("rgbdgmmrgbd name=m state-file=" + q(rgbd_state) + " ! fakesink  " +
+                   colour_branch(sequence(), "stop-index=8") + " ! m.colour  " + depth_branch(sequence(), "stop-index=8") +
+                   " ! m.depth");
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    REQUIRE(fs::is_regular_file(rgbd_state));
+    auto from9 = [&](const char* folder, const char* prefix, const char* format) {
+        return "multifilesrc location=" + q(sequence() / folder / (std::string(prefix) + "%06d.png")) +
+               " index=9 caps=image/png,framerate=30/1 ! pngdec ! videoconvert ! video/x-raw,format=" + format;
+    };
+    r = gst_launch("rgbdgmmrgbd name=m state-file=" + q(rgbd_state) + " ! " + mask_sink(rgbd_out, 9) + "  " +
+                   from9("input", "in", "BGR") + " ! m.colour  " + from9("depth", "d", "GRAY16_LE") + " ! m.depth");
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    check_same_masks(tool_masks(sequence(), "scalar", "fused"), rgbd_out, 9, frames);
+
+    // A state of the other element's policy is refused with its reason.
+    check_refused(colour_branch(sequence()) + " ! rgbdgmmsegment state-file=" + q(rgbd_state) + " ! fakesink",
+                  "does not fit this stream");
+}
+
+TEST_CASE("gstreamer: a frame size change mid-stream starts a new model with a warning")
+{
+    auto source = [](int w, int h) {
+        return "videotestsrc num-buffers=4 pattern=ball ! video/x-raw,format=BGR,width=" + std::to_string(w) +
+               ",height=" + std::to_string(h) + ",framerate=30/1";
+    };
+    BusLog log = run_in_process("concat name=c ! rgbdgmmsegment ! videoconvert ! fakesink  " + source(64, 48) + " ! c.  " +
+                                source(40, 30) + " ! c.");
+    INFO(log.errors);
+    CHECK(log.eos);
+    CHECK(log.warnings.find("frame size changed from 64x48 to 40x30") != std::string::npos);
+
+    auto depth = [](int w, int h) {
+        return "videotestsrc num-buffers=4 pattern=gradient ! video/x-raw,format=GRAY16_LE,width=" + std::to_string(w) +
+               ",height=" + std::to_string(h) + ",framerate=30/1";
+    };
+    log = run_in_process("rgbdgmmrgbd name=m ! videoconvert ! fakesink  concat name=cc ! m.colour  concat name=cd ! "
+                         "m.depth  " +
+                         source(64, 48) + " ! cc.  " + source(40, 30) + " ! cc.  " + depth(64, 48) + " ! cd.  " +
+                         depth(40, 30) + " ! cd.");
+    INFO(log.errors);
+    CHECK(log.eos);
+    CHECK(log.warnings.find("frame size changed from 64x48 to 40x30") != std::string::npos);
+}
+
+TEST_CASE("gstreamer: bad properties, caps, files and sizes are errors on the bus, never a crash or a stall")
+{
+    const std::string colour = colour_branch(sequence());
+    const std::string segment_to = " ! fakesink";
+    check_refused(colour + " ! rgbdgmmsegment mixtures=4" + segment_to, "mixtures = 4; expected 3 or 5");
+    check_refused(colour + " ! rgbdgmmsegment backend=cuda" + segment_to, "backend = 'cuda'; expected one of scalar");
+    check_refused(colour + " ! rgbdgmmsegment history=0" + segment_to, "history = 0");
+    check_refused(colour + " ! rgbdgmmsegment var-threshold=-1" + segment_to, "var-threshold = -1");
+    check_refused(colour + " ! rgbdgmmsegment learning-rate=2" + segment_to, "learning-rate = 2");
+    const fs::path junk = scratch() / "junk.bin";
+    std::ofstream(junk) << "not a state";
+    check_refused(colour + " ! rgbdgmmsegment state-file=" + q(junk) + segment_to, "state-file");
+
+    // Caps: RGB into the BGR element.
+    const BusLog rgb = run_in_process("videotestsrc num-buffers=2 ! video/x-raw,format=RGB ! rgbdgmmsegment ! fakesink");
+    CHECK(!rgb.eos);
+    CHECK((!rgb.parsed || rgb.error));
+
+    auto rgbd = [&](const std::string& props, const std::string& depth = "") {
+        return "rgbdgmmrgbd name=m " + props + " ! fakesink  " + colour + " ! m.colour  " +
+               (depth.empty() ? depth_branch(sequence()) : depth) + " ! m.depth";
+    };
+    check_refused(rgbd("fusion=nope"), "fusion = 'nope'; expected one of list1, veto, margin, chroma");
+    check_refused(rgbd("mixtures=4"), "mixtures = 4");
+    check_refused(rgbd("calibration=" + q(scratch() / "absent.yaml")), "no such file");
+    const fs::path bad_yaml = scratch() / "bad.yaml";
+    std::ofstream(bad_yaml) << "%YAML:1.0\n---\ndepth: 3\n";
+    check_refused(rgbd("calibration=" + q(bad_yaml)), "calibration");
+    // Depth of another size without a calibration.
+    check_refused(rgbd("", "videotestsrc num-buffers=3 ! video/x-raw,format=GRAY16_LE,width=20,height=10,framerate=30/1"),
+                  "without a calibration, depth must be registered");
+    // Depth caps on the colour pad: refused by negotiation.
+    const BusLog swapped = run_in_process("rgbdgmmrgbd name=m ! fakesink  " + depth_branch(sequence()) + " ! m.colour  " +
+                                          depth_branch(sequence()) + " ! m.depth");
+    CHECK(!swapped.eos);
+    CHECK((!swapped.parsed || swapped.error));
+}
+
+TEST_CASE("gstreamer: the outputs have one mask per colour frame when depth has more frames than colour")
+{
+    const fs::path out = scratch() / "gst_rgbd_short_colour";
+    const Run r = gst_launch("rgbdgmmrgbd name=m ! " + mask_sink(out) + "  " + colour_branch(sequence(), "stop-index=5") +
+                             " ! m.colour  " + depth_branch(sequence()) + " ! m.depth");
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    CHECK(count_files(out) == 5);
+    check_same_masks(tool_masks(sequence(), "scalar", "fused"), out, 1, 5);
+}
