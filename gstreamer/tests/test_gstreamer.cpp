@@ -7,6 +7,7 @@
 
 #include <rgbdgmm/io/synth.hpp>
 #include <rgbdgmm/io/writer.hpp>
+#include <rgbdgmm/opencv/calibration.hpp>
 #include <rgbdgmm/synth/scene.hpp>
 
 #include <gst/gst.h>
@@ -17,9 +18,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -111,10 +114,11 @@ Run gst_launch(const std::string& pipeline)
 Run tool(const std::string& args) { return shell("'" + std::string(RGBDGMM_TOOL) + "' " + args); }
 
 /// An SBM folder (input/in%06d.png, depth/d%06d.png), frames numbered from 1
-/// as the README's multifilesrc index=1 reads them. With `hold_after` > 0 the
-/// depth frames after it repeat that one: what rgbdgmmrgbd fuses when the
-/// depth stream ends early.
-fs::path write_sequence(const std::string& name, int hold_after = 0)
+/// as the README's multifilesrc index=1 reads them. The depth frames are
+/// what rgbdgmmrgbd fuses when the depth stream is `delay` frames late (no
+/// readings before its first frame) or, with `hold_after` > 0, ends after
+/// that many frames (the last one repeats).
+fs::path write_sequence(const std::string& name, int hold_after = 0, int delay = 0)
 {
     const fs::path dir = scratch() / name;
     rgbdgmm::synth::SceneConfig cfg;
@@ -125,12 +129,35 @@ fs::path write_sequence(const std::string& name, int hold_after = 0)
     cfg.registered = true;
     const rgbdgmm::synth::Scene scene(cfg);
     rgbdgmm::io::SbmWriter writer(dir);
-    rgbdgmm::synth::SyntheticFrame held;
+    const cv::Mat no_readings = cv::Mat::zeros(height, width, CV_16UC1);
+    for (int i = 0; i < frames; ++i) {
+        const int d = std::min(i - delay, hold_after > 0 ? hold_after - 1 : frames);
+        const rgbdgmm::synth::SyntheticFrame f = scene.render(i);
+        const rgbdgmm::synth::SyntheticFrame depth = scene.render(std::max(d, 0));
+        writer.write(i + 1, rgbdgmm::io::to_mats(f).colour, d < 0 ? no_readings : rgbdgmm::io::to_mats(depth).depth);
+    }
+    return dir;
+}
+
+/// Depth from its own camera (not registered) and the scene's calibration
+/// YAML beside it (calibration.yml).
+fs::path write_unregistered_sequence(const std::string& name)
+{
+    const fs::path dir = scratch() / name;
+    rgbdgmm::synth::SceneConfig cfg;
+    cfg.preset = "ordinary";
+    cfg.width = width;
+    cfg.height = height;
+    cfg.frames = frames;
+    cfg.registered = false;
+    const rgbdgmm::synth::Scene scene(cfg);
+    rgbdgmm::io::SbmWriter writer(dir, true);
     for (int i = 0; i < frames; ++i) {
         const rgbdgmm::synth::SyntheticFrame f = scene.render(i);
-        if (hold_after == 0 || i < hold_after) held = f;
-        writer.write(i + 1, rgbdgmm::io::to_mats(f).colour, rgbdgmm::io::to_mats(held).depth);
+        writer.write(i + 1, rgbdgmm::io::to_mats(f).colour, rgbdgmm::io::to_mats(f).depth);
     }
+    REQUIRE(!scene.calibration().is_identity());
+    rgbdgmm::write_calibration((dir / "calibration.yml").string(), scene.calibration());
     return dir;
 }
 
@@ -206,6 +233,19 @@ void check_same_masks(const fs::path& expected, const fs::path& got, int first =
     CHECK(!fs::exists(got / after));
 }
 
+/// Whether some mask of `a` differs from the same-numbered mask of `b`.
+bool masks_differ(const fs::path& a, const fs::path& b)
+{
+    for (int n = 1; n <= frames; ++n) {
+        char name[32];
+        std::snprintf(name, sizeof name, "bin%06d.png", n);
+        const cv::Mat ma = cv::imread((a / name).string(), cv::IMREAD_UNCHANGED);
+        const cv::Mat mb = cv::imread((b / name).string(), cv::IMREAD_UNCHANGED);
+        if (ma.empty() || mb.empty() || ma.size() != mb.size() || cv::countNonZero(ma != mb) > 0) return true;
+    }
+    return false;
+}
+
 /// The tool's masks for the sequence: modality rgb, or fused with `fusion`.
 fs::path tool_masks(const fs::path& seq, const std::string& backend, const std::string& modality,
                     const std::string& fusion = "")
@@ -225,7 +265,7 @@ struct BusLog {
     std::string errors, warnings;
 };
 
-BusLog run_in_process(const std::string& description)
+BusLog run_in_process(const std::string& description, const std::function<void(GstElement*)>& prepare = {})
 {
     gst_env();
     BusLog log;
@@ -238,6 +278,7 @@ BusLog run_in_process(const std::string& description)
         return log;
     }
     log.parsed = true;
+    if (prepare) prepare(pipeline);
     GstBus* bus = gst_element_get_bus(pipeline);
     gst_element_set_state(pipeline, GST_STATE_PLAYING);
     for (;;) {
@@ -329,6 +370,30 @@ TEST_CASE("gstreamer: rgbdgmmrgbd gives the tool's fused masks, default fusion o
     }
 }
 
+TEST_CASE("gstreamer: rgbdgmmrgbd with a calibration registers depth as the tool does")
+{
+    const fs::path seq = write_unregistered_sequence("seq_unregistered");
+    const fs::path calib = seq / "calibration.yml";
+    for (const std::string& backend : backends()) {
+        CAPTURE(backend);
+        const fs::path out = scratch() / ("gst_rgbd_calibrated_" + backend);
+        const Run r = gst_launch(rgbd_pipeline(seq, out, "backend=" + backend + " calibration=" + q(calib)));
+        INFO(r.err);
+        REQUIRE(r.status == 0);
+        const fs::path expected = scratch() / ("tool_calibrated_" + backend);
+        const Run t = tool("segment --quiet --input " + q(seq) + " --out " + q(expected) + " --backend " + backend +
+                           " --calibration " + q(calib));
+        INFO(t.err);
+        REQUIRE(t.status == 0);
+        check_same_masks(expected, out);
+    }
+    // A calibration for other frame sizes is refused with both sizes named.
+    const fs::path other = scratch() / "other_size.yml";
+    rgbdgmm::write_calibration(other.string(), rgbdgmm::kinect_v1_calibration());
+    check_refused(rgbd_pipeline(seq, scratch() / "gst_rgbd_other_size", "calibration=" + q(other)),
+                  "is for colour 640x480 and depth 640x480 frames; the streams are colour 62x46");
+}
+
 TEST_CASE("gstreamer: a depth stream that ends early: the last depth frame is held, one mask per colour frame")
 {
     // Depth frames 1..6 only; the tool's sequence repeats depth frame 6 after it.
@@ -339,15 +404,29 @@ TEST_CASE("gstreamer: a depth stream that ends early: the last depth frame is he
     REQUIRE(r.status == 0);
     check_same_masks(tool_masks(held, "scalar", "fused"), out);
     // Holding changes the masks, so the comparison tells the policy apart.
-    bool differs = false;
-    for (int n = 7; n <= frames && !differs; ++n) {
-        char name[32];
-        std::snprintf(name, sizeof name, "bin%06d.png", n);
-        const cv::Mat a = cv::imread((tool_masks(held, "scalar", "fused") / name).string(), cv::IMREAD_UNCHANGED);
-        const cv::Mat b = cv::imread((tool_masks(sequence(), "scalar", "fused") / name).string(), cv::IMREAD_UNCHANGED);
-        differs = cv::countNonZero(a != b) > 0;
-    }
-    CHECK(differs);
+    CHECK(masks_differ(tool_masks(held, "scalar", "fused"), tool_masks(sequence(), "scalar", "fused")));
+}
+
+TEST_CASE("gstreamer: frames matched by timestamp; colour before the first depth frame is fused with no readings")
+{
+    // The depth stream 3 frames late (a pad offset): colour frames 1..3 have
+    // no depth yet, colour frame k > 3 meets depth frame k - 3, and the last
+    // 3 depth frames, after the colour stream ended, are dropped.
+    const fs::path late = write_sequence("seq_late", 0, 3);
+    const fs::path out = scratch() / "gst_rgbd_late";
+    const BusLog log = run_in_process(rgbd_pipeline(sequence(), out, ""), [](GstElement* pipeline) {
+        GstElement* m = gst_bin_get_by_name(GST_BIN(pipeline), "m");
+        REQUIRE(m);
+        GstPad* depth = gst_element_get_static_pad(m, "depth");
+        REQUIRE(depth);
+        gst_pad_set_offset(depth, 3 * GST_SECOND / 30);
+        gst_object_unref(depth);
+        gst_object_unref(m);
+    });
+    INFO(log.errors);
+    REQUIRE(log.eos);
+    check_same_masks(tool_masks(late, "scalar", "fused"), out);
+    CHECK(masks_differ(tool_masks(late, "scalar", "fused"), tool_masks(sequence(), "scalar", "fused")));
 }
 
 TEST_CASE("gstreamer: state-file saved at end of stream and loaded at start continues the model")
