@@ -168,6 +168,14 @@ gboolean start(GstAggregator* agg)
     return guarded(element_of(self), [&] {
         RgbdState& st = *self->state;
         forget_stream(st);
+        // The base class waits for data on every sink pad: an unlinked one
+        // would stall the pipeline, so it is refused here.
+        for (GstAggregatorPad* pad : {self->colour_pad, self->depth_pad})
+            if (!gst_pad_is_linked(GST_PAD(pad)))
+                throw ElementError(ErrorKind::settings,
+                                   std::string("rgbdgmmrgbd: the ") + GST_PAD_NAME(pad) +
+                                       " pad is not linked; link both colour and depth (for colour alone, use "
+                                       "rgbdgmmsegment)");
         st.running = settings_now(self);
         check(st.running, true);
         st.calibration = load_calibration(st.running.calibration);

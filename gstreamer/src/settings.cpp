@@ -79,7 +79,7 @@ void install_properties(GObjectClass* klass, bool rgbd)
     g_object_class_install_property(
         klass, PROP_DETECT_SHADOWS,
         g_param_spec_boolean("detect-shadows", "Detect shadows",
-                             "Colour mixture: recognise shadows (they count as background in the mask)", TRUE, live));
+                             "Colour mixture: recognise shadows, which then count as background in the mask", TRUE, live));
     g_object_class_install_property(
         klass, PROP_LEARNING_RATE,
         g_param_spec_double("learning-rate", "Learning rate",

@@ -527,6 +527,8 @@ TEST_CASE("gstreamer: bad properties, caps, files and sizes are errors on the bu
     // Depth of another size without a calibration.
     check_refused(rgbd("", "videotestsrc num-buffers=3 ! video/x-raw,format=GRAY16_LE,width=20,height=10,framerate=30/1"),
                   "without a calibration, depth must be registered");
+    // An unlinked pad would leave the aggregator waiting for ever.
+    check_refused("rgbdgmmrgbd name=m ! fakesink  " + colour + " ! m.colour", "the depth pad is not linked");
     // Depth caps on the colour pad: refused by negotiation.
     const BusLog swapped = run_in_process("rgbdgmmrgbd name=m ! fakesink  " + depth_branch(sequence()) + " ! m.colour  " +
                                           depth_branch(sequence()) + " ! m.depth");
