@@ -31,3 +31,9 @@ add_executable(bench_mixture_one_lane bench_mixture.cpp)
 target_include_directories(bench_mixture_one_lane PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(bench_mixture_one_lane PRIVATE rgbdgmm::rgbdgmm benchmark::benchmark)
 target_compile_definitions(bench_mixture_one_lane PRIVATE RGBDGMM_LANES=1)
+
+# N VGA RGB-D streams in one StreamBatch against N Segmenters (threaded, OpenCL):
+#   cmake --build <build> --target bench_streams && <build>/bench/bench_streams
+add_executable(bench_streams bench_streams.cpp)
+target_include_directories(bench_streams PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(bench_streams PRIVATE rgbdgmm::rgbdgmm rgbdgmm::backends benchmark::benchmark)
