@@ -124,3 +124,5 @@ endif()
 if(RGBDGMM_BUILD_BENCHMARKS)
     add_subdirectory(bench)
 endif()
+# The Python module (python/: RGBDGMM_BUILD_PYTHON, RGBDGMM_REQUIRE_PYTHON).
+add_subdirectory(python)

@@ -1,0 +1,19 @@
+# The module's tests: pytest under the interpreter the module is built for,
+# one ctest entry per file. conftest.py makes a file whose tests were all
+# skipped (vtest.avi or the tool missing) exit 77, which ctest reports as SKIP.
+set(python_test_environment
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
+    "RGBDGMM_SHARED_DATA=${RGBDGMM_SHARED_DATA}")
+if(TARGET rgbdgmm)
+    list(APPEND python_test_environment "RGBDGMM_TOOL=$<TARGET_FILE:rgbdgmm>")
+endif()
+foreach(name IN ITEMS mog2 rgbd rgbd_tool arrays state synth metrics)
+    add_test(NAME python_${name}
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py)
+    set_tests_properties(python_${name} PROPERTIES ENVIRONMENT "${python_test_environment}" SKIP_RETURN_CODE 77)
+endforeach()
+# examples/segment_video.py on a few frames of vtest.avi (77 without it).
+add_test(NAME python_example_segment_video
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/segment_video.py --frames 5
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/segment_video --skip-without-video)
+set_tests_properties(python_example_segment_video PROPERTIES ENVIRONMENT "${python_test_environment}" SKIP_RETURN_CODE 77)
