@@ -1,0 +1,92 @@
+"""rgbdgmm.createBackgroundSubtractorRGBD against the rgbdgmm tool: the masks
+`rgbdgmm segment` writes for a synthetic scene are the module's, byte for byte,
+for the default fusion rule and List 1, on every backend; the module's metrics
+are the tool's; a calibration file the tool writes is the built-in one."""
+import cv2
+import numpy as np
+import pytest
+
+import rgbdgmm
+
+FRAMES = 80  # the walkers enter from frame 60
+
+
+@pytest.fixture(scope="module")
+def scene():
+    return rgbdgmm.Scene("challenging", 64, 48, frames=FRAMES, seed=3)
+
+
+@pytest.fixture(scope="module")
+def sbm_folder(scene, tmp_path_factory):
+    root = tmp_path_factory.mktemp("sbm") / "challenging"
+    scene.write(root)
+    return root
+
+
+def tool_masks(tool, sbm_folder, out, backend, fusion):
+    args = ["segment", "--quiet", "--input", sbm_folder, "--out", out, "--backend", backend]
+    if fusion is not None:
+        args += ["--fusion", fusion]
+    tool(*args)
+    masks = []
+    for i in range(FRAMES):
+        mask = cv2.imread(str(out / f"bin{i:06d}.png"), cv2.IMREAD_UNCHANGED)
+        assert mask is not None, f"the tool wrote no mask for frame {i}"
+        masks.append(mask)
+    return masks
+
+
+@pytest.mark.parametrize("backend", rgbdgmm.backends())
+@pytest.mark.parametrize("fusion", [None, "list1"])
+def test_masks_equal_the_tools(tool, scene, sbm_folder, tmp_path, backend, fusion):
+    expected = tool_masks(tool, sbm_folder, tmp_path / "masks", backend, fusion)
+    if fusion is None:  # the tool's default is the module's
+        subtractor = rgbdgmm.createBackgroundSubtractorRGBD(backend=backend)
+        assert subtractor.getFusionName() == rgbdgmm.default_fusion_rule
+    else:
+        subtractor = rgbdgmm.createBackgroundSubtractorRGBD(fusion, backend=backend)
+    foreground = 0
+    for i, frame in enumerate(scene):
+        mask = subtractor.apply(frame.colour, frame.depth)
+        assert np.array_equal(mask, expected[i]), f"{fusion or 'default'} on {backend}: frame {i} differs from the tool's"
+        foreground += np.count_nonzero(mask)
+    assert foreground > 500, "the scene should show foreground for the comparison to mean something"
+
+
+def test_the_two_rules_differ_on_this_scene(scene):
+    default = rgbdgmm.createBackgroundSubtractorRGBD()
+    list1 = rgbdgmm.createBackgroundSubtractorRGBD("list1")
+    assert any(not np.array_equal(default.apply(f.colour, f.depth), list1.apply(f.colour, f.depth)) for f in scene)
+
+
+def test_written_frames_are_the_generators(scene, sbm_folder):
+    for i in (0, FRAMES // 2, FRAMES - 1):
+        frame = scene[i]
+        colour = cv2.imread(str(sbm_folder / "input" / f"in{i:06d}.png"), cv2.IMREAD_UNCHANGED)
+        depth = cv2.imread(str(sbm_folder / "depth" / f"d{i:06d}.png"), cv2.IMREAD_UNCHANGED)
+        truth = cv2.imread(str(sbm_folder / "groundtruth" / f"gt{i:06d}.png"), cv2.IMREAD_UNCHANGED)
+        assert np.array_equal(colour, frame.colour)
+        assert np.array_equal(depth, frame.depth)
+        assert np.array_equal(truth, frame.ground_truth)
+
+
+def test_metrics_equal_the_tools(tool, scene, sbm_folder, tmp_path):
+    out = tmp_path / "masks"
+    tool("segment", "--quiet", "--input", sbm_folder, "--out", out)
+    subtractor = rgbdgmm.createBackgroundSubtractorRGBD()
+    first = scene[0]
+    evaluator = rgbdgmm.SequenceEvaluator(scene.width, scene.height, roi=first.roi)
+    for i, frame in enumerate(scene):
+        evaluator.add(i, subtractor.apply(frame.colour, frame.depth), frame.ground_truth)
+    assert evaluator.to_csv() == (out / "metrics.csv").read_text()
+
+
+def test_calibration_file_is_the_builtin_kinect_v1(tool, tmp_path):
+    path = tmp_path / "kinect.yml"
+    tool("calibration", "--kinect-v1", path)
+    scene = rgbdgmm.Scene("ordinary", 640, 480, frames=3, registered=False)
+    from_file = rgbdgmm.createBackgroundSubtractorRGBD(calibration=path)
+    builtin = rgbdgmm.createBackgroundSubtractorRGBD(calibration="kinect-v1")
+    for frame in scene:
+        assert np.array_equal(from_file.apply(frame.colour, frame.depth), builtin.apply(frame.colour, frame.depth))
+        assert np.array_equal(from_file.getDepthMask(), builtin.getDepthMask())
