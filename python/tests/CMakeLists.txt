@@ -7,7 +7,7 @@ set(python_test_environment
 if(TARGET rgbdgmm)
     list(APPEND python_test_environment "RGBDGMM_TOOL=$<TARGET_FILE:rgbdgmm>")
 endif()
-foreach(name IN ITEMS mog2 rgbd rgbd_tool arrays state synth metrics)
+foreach(name IN ITEMS mog2 mog2_api rgbd rgbd_tool arrays state synth metrics)
     add_test(NAME python_${name}
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py)
     set_tests_properties(python_${name} PROPERTIES ENVIRONMENT "${python_test_environment}" SKIP_RETURN_CODE 77)

@@ -88,17 +88,6 @@ def test_masks_and_backgrounds_equal_cv2(clip, case, backend):
     assert ours.getFramesSeen() == len(clip)
 
 
-def test_getters_return_what_cv2_returns():
-    ours = rgbdgmm.createBackgroundSubtractorMOG2(300, 12.0, False)
-    theirs = cv2.createBackgroundSubtractorMOG2(300, 12.0, False)
-    configure_setters(ours)
-    configure_setters(theirs)
-    for name in ("History", "NMixtures", "BackgroundRatio", "VarThreshold", "VarThresholdGen", "VarInit", "VarMin",
-                 "VarMax", "ComplexityReductionThreshold", "DetectShadows", "ShadowValue", "ShadowThreshold"):
-        assert getattr(ours, "get" + name)() == getattr(theirs, "get" + name)(), name
-    assert ours.getDefaultName() == theirs.getDefaultName()
-
-
 def test_positional_fgmask_is_filled_as_cv2_fills_it(clip):
     ours = rgbdgmm.createBackgroundSubtractorMOG2()
     theirs = cv2.createBackgroundSubtractorMOG2()
@@ -107,15 +96,3 @@ def test_positional_fgmask_is_filled_as_cv2_fills_it(clip):
         got = ours.apply(frame, out, 0.05)
         assert got is out
         assert np.array_equal(out, theirs.apply(frame, None, 0.05))
-
-
-def test_saved_parameters_read_by_cv2(tmp_path):
-    ours = rgbdgmm.createBackgroundSubtractorMOG2(321, 20.0, False)
-    ours.setVarMax(50.0)
-    path = tmp_path / "mog2.yml"
-    ours.save(str(path))
-    theirs = cv2.createBackgroundSubtractorMOG2()
-    storage = cv2.FileStorage(str(path), cv2.FILE_STORAGE_READ)
-    theirs.read(storage.getFirstTopLevelNode())
-    assert (theirs.getHistory(), theirs.getVarThreshold(), theirs.getDetectShadows(), theirs.getVarMax()) == \
-        (321, 20.0, False, 50.0)

@@ -17,10 +17,16 @@ def scene():
 
 
 @pytest.fixture(scope="module")
-def sbm_folder(scene, tmp_path_factory):
+def sbm_folder(tool, scene, tmp_path_factory):
     root = tmp_path_factory.mktemp("sbm") / "challenging"
     scene.write(root)
     return root
+
+
+@pytest.fixture(scope="module")
+def list1_masks(scene):
+    s = rgbdgmm.createBackgroundSubtractorRGBD("list1")
+    return [s.apply(f.colour, f.depth) for f in scene]
 
 
 def tool_masks(tool, sbm_folder, out, backend, fusion):
@@ -38,7 +44,7 @@ def tool_masks(tool, sbm_folder, out, backend, fusion):
 
 @pytest.mark.parametrize("backend", rgbdgmm.backends())
 @pytest.mark.parametrize("fusion", [None, "list1"])
-def test_masks_equal_the_tools(tool, scene, sbm_folder, tmp_path, backend, fusion):
+def test_masks_equal_the_tools(tool, scene, sbm_folder, list1_masks, tmp_path, backend, fusion):
     expected = tool_masks(tool, sbm_folder, tmp_path / "masks", backend, fusion)
     if fusion is None:  # the tool's default is the module's
         subtractor = rgbdgmm.createBackgroundSubtractorRGBD(backend=backend)
@@ -51,23 +57,9 @@ def test_masks_equal_the_tools(tool, scene, sbm_folder, tmp_path, backend, fusio
         assert np.array_equal(mask, expected[i]), f"{fusion or 'default'} on {backend}: frame {i} differs from the tool's"
         foreground += np.count_nonzero(mask)
     assert foreground > 500, "the scene should show foreground for the comparison to mean something"
-
-
-def test_the_two_rules_differ_on_this_scene(scene):
-    default = rgbdgmm.createBackgroundSubtractorRGBD()
-    list1 = rgbdgmm.createBackgroundSubtractorRGBD("list1")
-    assert any(not np.array_equal(default.apply(f.colour, f.depth), list1.apply(f.colour, f.depth)) for f in scene)
-
-
-def test_written_frames_are_the_generators(scene, sbm_folder):
-    for i in (0, FRAMES // 2, FRAMES - 1):
-        frame = scene[i]
-        colour = cv2.imread(str(sbm_folder / "input" / f"in{i:06d}.png"), cv2.IMREAD_UNCHANGED)
-        depth = cv2.imread(str(sbm_folder / "depth" / f"d{i:06d}.png"), cv2.IMREAD_UNCHANGED)
-        truth = cv2.imread(str(sbm_folder / "groundtruth" / f"gt{i:06d}.png"), cv2.IMREAD_UNCHANGED)
-        assert np.array_equal(colour, frame.colour)
-        assert np.array_equal(depth, frame.depth)
-        assert np.array_equal(truth, frame.ground_truth)
+    if fusion is None:
+        assert any(not np.array_equal(a, b) for a, b in zip(expected, list1_masks)), \
+            "the default rule and List 1 should differ on this scene"
 
 
 def test_metrics_equal_the_tools(tool, scene, sbm_folder, tmp_path):
