@@ -17,3 +17,9 @@ add_test(NAME python_example_segment_video
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/segment_video.py --frames 5
                  --out ${CMAKE_CURRENT_BINARY_DIR}/segment_video --skip-without-video)
 set_tests_properties(python_example_segment_video PROPERTIES ENVIRONMENT "${python_test_environment}" SKIP_RETURN_CODE 77)
+# cmake --install puts the module where the interpreter finds it under the prefix.
+if(RGBDGMM_INSTALL)
+    add_test(NAME python_installed COMMAND ${CMAKE_COMMAND} -DRGBDGMM_BUILD=${PROJECT_BINARY_DIR}
+             -DPYTHON=${Python3_EXECUTABLE} -DPACKAGES=${RGBDGMM_PYTHON_INSTALL_DIR}
+             -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/installed -P ${CMAKE_CURRENT_SOURCE_DIR}/installed.cmake)
+endif()
