@@ -23,3 +23,6 @@ if(RGBDGMM_INSTALL)
              -DPYTHON=${Python3_EXECUTABLE} -DPACKAGES=${RGBDGMM_PYTHON_INSTALL_DIR}
              -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/installed -P ${CMAKE_CURRENT_SOURCE_DIR}/installed.cmake)
 endif()
+# RGBDGMM_REQUIRE_PYTHON, and Debian's interpreter chosen over PATH's.
+add_test(NAME python_require COMMAND ${CMAKE_COMMAND} -DRGBDGMM_SOURCE=${PROJECT_SOURCE_DIR}
+         -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/require_python -P ${CMAKE_CURRENT_SOURCE_DIR}/require_python.cmake)
