@@ -124,4 +124,7 @@ endif()
 if(RGBDGMM_BUILD_BENCHMARKS)
     add_subdirectory(bench)
 endif()
+# The GStreamer plugin (gstreamer/: RGBDGMM_BUILD_GSTREAMER).
 add_subdirectory(gstreamer)
+# The Python module (python/: RGBDGMM_BUILD_PYTHON, RGBDGMM_REQUIRE_PYTHON).
+add_subdirectory(python)
