@@ -365,9 +365,9 @@ GstFlowReturn segment_frame(RgbdgmmRgbd* self, GstBuffer* colour_buffer, GstCloc
         GstVideoFrame frame;
         if (!gst_video_frame_map(&frame, &info, out.buffer, GST_MAP_WRITE))
             throw ElementError(ErrorKind::failed, "rgbdgmmrgbd: cannot map the output buffer");
-        write_binary_mask(r.fused_mask.data.data(), width, height,
-                          static_cast<std::uint8_t*>(GST_VIDEO_FRAME_PLANE_DATA(&frame, 0)),
-                          GST_VIDEO_FRAME_PLANE_STRIDE(&frame, 0));
+        rgbdgmm::write_binary_mask(r.fused_mask.data.data(), width, height,
+                                   static_cast<std::uint8_t*>(GST_VIDEO_FRAME_PLANE_DATA(&frame, 0)),
+                                   GST_VIDEO_FRAME_PLANE_STRIDE(&frame, 0));
         gst_video_frame_unmap(&frame);
     }
     // The output segment is the base class's (time from 0): running times.

@@ -165,9 +165,9 @@ GstFlowReturn transform_frame(GstVideoFilter* filter, GstVideoFrame* in, GstVide
         const cv::Mat colour(height, width, CV_8UC3, GST_VIDEO_FRAME_PLANE_DATA(in, 0),
                              static_cast<std::size_t>(GST_VIDEO_FRAME_PLANE_STRIDE(in, 0)));
         const rgbdgmm::Result& r = st.model->apply(colour, cv::Mat(), now.params(), now.learning_rate);
-        write_binary_mask(r.fused_mask.data.data(), width, height,
-                          static_cast<std::uint8_t*>(GST_VIDEO_FRAME_PLANE_DATA(out, 0)),
-                          GST_VIDEO_FRAME_PLANE_STRIDE(out, 0));
+        rgbdgmm::write_binary_mask(r.fused_mask.data.data(), width, height,
+                                   static_cast<std::uint8_t*>(GST_VIDEO_FRAME_PLANE_DATA(out, 0)),
+                                   GST_VIDEO_FRAME_PLANE_STRIDE(out, 0));
     });
     return ok ? GST_FLOW_OK : GST_FLOW_ERROR;
 }

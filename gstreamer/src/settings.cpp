@@ -236,15 +236,6 @@ std::optional<rgbdgmm::Calibration> load_calibration(const std::string& path)
     return c;
 }
 
-void write_binary_mask(const std::uint8_t* mask, int width, int height, std::uint8_t* out, int out_stride)
-{
-    for (int y = 0; y < height; ++y) {
-        const std::uint8_t* in = mask + static_cast<std::ptrdiff_t>(y) * width;
-        std::uint8_t* o = out + static_cast<std::ptrdiff_t>(y) * out_stride;
-        for (int x = 0; x < width; ++x) o[x] = in[x] > 127 ? 255 : 0;
-    }
-}
-
 std::string size_text(int width, int height) { return std::to_string(width) + "x" + std::to_string(height); }
 
 }  // namespace rgbdgmm_gst

@@ -105,10 +105,6 @@ void save_state_file(const rgbdgmm::State& s, const std::string& path);
 /// path. Unreadable or invalid, or depth not in millimetres: ElementError(read).
 std::optional<rgbdgmm::Calibration> load_calibration(const std::string& path);
 
-/// The output mask: 255 where the library's byte is foreground (> 127), else
-/// 0, so shadows (127) count as background, as the tool's written masks.
-void write_binary_mask(const std::uint8_t* mask, int width, int height, std::uint8_t* out, int out_stride);
-
 /// "WxH".
 std::string size_text(int width, int height);
 

@@ -99,6 +99,18 @@ struct Plane {
     const T& at(int x, int y, int c = 0) const { return data[(static_cast<std::size_t>(y) * width + x) * channels + c]; }
 };
 
+/// A mask as two values, 255 foreground and 0 background, shadows (127)
+/// counted as background: what the tool writes and the GStreamer elements
+/// send. Rows of `width` bytes from `mask` into `out`, `out_stride` bytes apart.
+inline void write_binary_mask(const std::uint8_t* mask, int width, int height, std::uint8_t* out, std::ptrdiff_t out_stride)
+{
+    for (int y = 0; y < height; ++y) {
+        const std::uint8_t* in = mask + static_cast<std::ptrdiff_t>(y) * width;
+        std::uint8_t* o = out + static_cast<std::ptrdiff_t>(y) * out_stride;
+        for (int x = 0; x < width; ++x) o[x] = in[x] > 127 ? 255 : 0;
+    }
+}
+
 /// What one apply() gives. Masks are 0 = background, 255 = foreground, and in
 /// the colour mask the shadow value (127) where shadow detection is on.
 /// Streams the policy lacks leave their planes empty. fused_mask is the final

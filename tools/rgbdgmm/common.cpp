@@ -41,9 +41,8 @@ void Progress::finish()
 cv::Mat binary_mask(const rgbdgmm::Plane<std::uint8_t>& mask)
 {
     cv::Mat out(mask.height, mask.width, CV_8UC1);
-    const std::uint8_t* in = mask.data.data();
-    std::uint8_t* o = out.ptr<std::uint8_t>(0);
-    for (std::size_t i = 0; i < mask.data.size(); ++i) o[i] = in[i] > 127 ? 255 : 0;
+    rgbdgmm::write_binary_mask(mask.data.data(), mask.width, mask.height, out.ptr<std::uint8_t>(0),
+                               static_cast<std::ptrdiff_t>(out.step));
     return out;
 }
 
