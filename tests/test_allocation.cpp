@@ -1,7 +1,7 @@
 // Segmenter::apply allocates nothing per frame once the first frames have
 // sized its buffers, on every backend, for colour, depth, fused and fused
-// with registration (both orders): a stream at 30 fps should not touch the
-// heap. Every form of the global operator new and delete is replaced below
+// with registration (both orders), nor does StreamBatch::apply: a stream at
+// 30 fps should not touch the heap. Every form of the global operator new and delete is replaced below
 // by a counting one, counted on every thread (the threaded backend's
 // workers included).
 //
@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <new>
 #include <string>
+#include <vector>
 
 #include "backend_cases.hpp"
 #include "rgbdgmm/fusion_list.hpp"
@@ -125,6 +126,26 @@ long registered(RegistrationOrder order)
     return allocations_per_run<P>(seg);
 }
 
+/// A StreamBatch of three cameras fed one scene, with apply(colour, depth)
+/// as a Segmenter's (its views' vectors made once, as a caller would).
+template <class P, class Backend>
+struct BatchOfThree {
+    StreamBatch<P, Backend> batch;
+    std::vector<ImageView> colour = std::vector<ImageView>(3), depth = std::vector<ImageView>(3);
+    void apply(const ImageView& c, const ImageView& d)
+    {
+        for (std::size_t s = 0; s < 3; ++s) colour[s] = c, depth[s] = d;
+        batch.apply(colour, depth);
+    }
+};
+
+template <class P, class Case>
+long batched()
+{
+    BatchOfThree<P, typename Case::backend> three{StreamBatch<P, typename Case::backend>(3, W, H, Params{}, Case::options())};
+    return allocations_per_run<P>(three);
+}
+
 /// The same for a backend's pipeline (Segmenter::submit / receive), up to
 /// its depth of frames in flight.
 template <class P, class Case, class Engine = typename Case::backend::template Engine<P>>
@@ -171,6 +192,8 @@ TEST_CASE_TEMPLATE_DEFINE("Segmenter::apply allocates nothing per frame", Case, 
     CHECK(fused_default == 0);
     CHECK(kinect_foreground == 0);
     CHECK(kinect_raw_depth == 0);
+    const long stream_batch = batched<FusedDefault, Case>();
+    CHECK(stream_batch == 0);
     using Engine = typename Case::backend::template Engine<FusedDefault>;
     if constexpr (rgbdgmm::detail::has_pipeline<Engine>::value) {
         const long fused_pipelined = pipelined<FusedDefault, Case>();
