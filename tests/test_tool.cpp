@@ -28,32 +28,13 @@
 #error "RGBDGMM_TOOL must name the built rgbdgmm program"
 #endif
 
+#include "scratch_dir.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-/// Removes the scratch folder when the test program ends.
-struct ScratchCleanup {
-    fs::path dir;
-    ~ScratchCleanup()
-    {
-        std::error_code ec;
-        if (!dir.empty()) fs::remove_all(dir, ec);
-    }
-};
-
-fs::path scratch()
-{
-    static ScratchCleanup cleanup;
-    static const fs::path dir = [] {
-        const fs::path d = fs::temp_directory_path() / ("rgbdgmm_test_tool_" + std::to_string(::getpid()));
-        fs::remove_all(d);
-        fs::create_directories(d);
-        cleanup.dir = d;
-        return d;
-    }();
-    return dir;
-}
+fs::path scratch() { return xcheck::scratch_dir("rgbdgmm_test_tool_"); }
 
 std::string read_text(const fs::path& p)
 {

@@ -32,6 +32,8 @@
 #error "the test needs the tool, the plugin folder, gst-launch-1.0 and the backend names"
 #endif
 
+#include "scratch_dir.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -40,27 +42,7 @@ namespace {
 // rows of 62, padded to 64; the strides are exercised on every frame.
 constexpr int width = 62, height = 46, frames = 16;
 
-struct ScratchCleanup {
-    fs::path dir;
-    ~ScratchCleanup()
-    {
-        std::error_code ec;
-        if (!dir.empty()) fs::remove_all(dir, ec);
-    }
-};
-
-fs::path scratch()
-{
-    static ScratchCleanup cleanup;
-    static const fs::path dir = [] {
-        const fs::path d = fs::temp_directory_path() / ("rgbdgmm_test_gstreamer_" + std::to_string(::getpid()));
-        fs::remove_all(d);
-        fs::create_directories(d);
-        cleanup.dir = d;
-        return d;
-    }();
-    return dir;
-}
+fs::path scratch() { return xcheck::scratch_dir("rgbdgmm_test_gstreamer_"); }
 
 /// The plugin from the build tree and a registry of this test's own.
 const std::string& gst_env()
