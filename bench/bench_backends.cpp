@@ -542,9 +542,17 @@ void register_backend(const std::string& name, const typename Backend::Options& 
         ->Unit(benchmark::kMillisecond);
 }
 
+/// Backends whose Options take a lane count (OpenCLBackend::Options::lanes).
+template <class O, class = void>
+struct has_lane_count : std::false_type {};
+template <class O>
+struct has_lane_count<O, std::void_t<decltype(std::declval<O&>().lanes)>> : std::true_type {};
+
 /// The configurations benchmarked: every backend built; one, two and all
 /// hardware threads where it takes a count; a backend with a pipeline also
-/// overlapped (its apply() rows are then <name>_sync).
+/// overlapped (its apply() rows are then <name>_sync); one with a lane count
+/// also one pixel per work-item (<name>_one_lane: what the lanes gain).
+/// f(tag, name, options, main): main for the backend's default configuration.
 template <class F>
 void for_each_configuration(F&& f)
 {
@@ -556,10 +564,15 @@ void for_each_configuration(F&& f)
             for (int n : {1, 2, 0}) {
                 typename Backend::Options options{};
                 options.threads = n;
-                f(tag, n > 0 ? name + std::to_string(n) : name, options);
+                f(tag, n > 0 ? name + std::to_string(n) : name, options, n == 0);
             }
         } else {
-            f(tag, pipelined ? name + "_sync" : name, typename Backend::Options{});
+            f(tag, pipelined ? name + "_sync" : name, typename Backend::Options{}, true);
+        }
+        if constexpr (has_lane_count<typename Backend::Options>::value) {
+            typename Backend::Options options{};
+            options.lanes = 1;
+            f(tag, name + "_one_lane", options, false);
         }
     });
 }
@@ -570,9 +583,10 @@ void register_rows()
     benchmark::RegisterBenchmark("host_registration/run", BM_HostRegistration, true)->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark("host_registration/register_depth", BM_HostRegistration, false)
         ->Unit(benchmark::kMillisecond);
-    for_each_configuration([](auto tag, const std::string& name, const auto& options) {
+    for_each_configuration([](auto tag, const std::string& name, const auto& options, bool main) {
         using Backend = typename decltype(tag)::type;
         register_backend<Backend>(name, options);
+        if (!main) return;
         if constexpr (detail::has_pipeline<typename Backend::template Engine<Colour>>::value) {
             const std::string pipe = std::string(Backend::name) + "_pipelined";
             for (const Size& s : sizes) {
