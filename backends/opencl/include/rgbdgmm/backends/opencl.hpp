@@ -1,5 +1,6 @@
-// rgbdgmm/backends/opencl.hpp - the OpenCL backend: one work-item per pixel
-// running the shared kernel/*.h text, the model kept on the device.
+// rgbdgmm/backends/opencl.hpp - the OpenCL backend: work-items running the
+// shared kernel/*.h text (Options::lanes pixels each in the mixture stages,
+// as OpenCL vectors; one elsewhere), the model kept on the device.
 //
 //   rgbdgmm::Segmenter<P, rgbdgmm::OpenCLBackend> seg(640, 480);   // synchronous
 //

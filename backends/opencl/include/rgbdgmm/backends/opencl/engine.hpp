@@ -1,6 +1,7 @@
-// rgbdgmm/backends/opencl/engine.hpp - OpenCLBackend and its Engine: one
-// work-item per pixel running the shared kernel/*.h text, the model kept in
-// device buffers (engine_buffers.hpp).
+// rgbdgmm/backends/opencl/engine.hpp - OpenCLBackend and its Engine:
+// work-items running the shared kernel/*.h text (lanes() pixels each in the
+// mixture stages, one elsewhere), the model kept in device buffers
+// (engine_buffers.hpp).
 //
 // Program (program.hpp). The kernels (backends/opencl/kernels/rgbdgmm.cl)
 // only index and call include/rgbdgmm/kernel/, embedded with it into a
