@@ -91,10 +91,14 @@ __kernel void rgbdgmm_depth_stage(__global float* weight, __global float* varian
     if (first >= plane) return;
     float mm[RGBDGMM_LANES];
     int reading[RGBDGMM_LANES];
-    for (int l = 0; l < RGBDGMM_LANES; ++l) reading[l] = RGBDGMM_DEPTH_TO_MM(depth[first + l], &mm[l]) ? -1 : 0;
-    const rgbdgmm_vi update = rgbdgmm_vload(reading);
     int label[RGBDGMM_LANES];
     float m[RGBDGMM_LANES];
+    for (int l = 0; l < RGBDGMM_LANES; ++l) {
+        reading[l] = RGBDGMM_DEPTH_TO_MM(depth[first + l], &mm[l]) ? -1 : 0;
+        label[l] = RGBDGMM_LABEL_BACKGROUND;
+        m[l] = RGBDGMM_MARGIN_NO_READING;
+    }
+    const rgbdgmm_vi update = rgbdgmm_vload(reading);
     if (rgbdgmm_any(update)) {
         const rgbdgmm_vf x = rgbdgmm_vload(mm);
         rgbdgmm_vi label_lanes;
