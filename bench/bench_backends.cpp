@@ -16,8 +16,10 @@
 //   fused_list1          fused with List 1 (Hysteresis<3>), 640x480 only
 // Threaded rows run with 1, 2 and all hardware threads (threaded1, threaded2,
 // threaded); OpenCL's apply() rows are opencl_sync, its pipelined
-// (submit/receive) rows opencl_pipelined. Each run learns warmup_frames()
-// frames (60 up to 640x480), then times one frame per iteration.
+// (submit/receive) rows opencl_pipelined, and opencl_one_lane its apply()
+// rows at one pixel per work-item (what the mixture stages' lanes gain).
+// Each run learns warmup_frames() frames (60 up to 640x480), then times one
+// frame per iteration.
 //
 // OpenCV rows on the same frames, nmixtures = 5, MOG2's defaults otherwise
 // (shadows on, as ours), default threads:
