@@ -123,7 +123,7 @@ struct OpenCLBackend {
                                        "receive them first");
             if (P::has_depth && (depth_width_ != width_ || depth_height_ != height_))
                 throw std::logic_error("rgbdgmm: OpenCLBackend: depth and colour grids differ; call process_registered");
-            submit(in, fp);
+            enqueue(in, fp, Mode::none, nullptr, &out);
             receive(out);
         }
 
@@ -135,7 +135,7 @@ struct OpenCLBackend {
             static_assert(P::depth_mixture, "OpenCLBackend::process_registered: the policy has no depth mixture");
             synchronous_only();
             prepare(reg, depth_width_, depth_height_);
-            enqueue(in, fp, Mode::foreground, reg);
+            enqueue(in, fp, Mode::foreground, &reg, &out);
             receive(out);
         }
         /// Raw-depth order (engine_contract.hpp): in.depth in the
@@ -146,7 +146,7 @@ struct OpenCLBackend {
             static_assert(P::has_depth, "OpenCLBackend::process_raw_registered: the policy has no depth stream");
             synchronous_only();
             prepare(reg, reg.depth_width(), reg.depth_height());
-            enqueue(in, fp, Mode::raw_depth, reg);
+            enqueue(in, fp, Mode::raw_depth, &reg, &out);
             receive(out);
         }
 
@@ -173,11 +173,10 @@ struct OpenCLBackend {
                                        "flight; receive them first");
         }
 
-        void enqueue(const FrameInputs& in, const FrameParams& fp, Mode mode, const Registration& reg)
-        {
-            enqueue(in, fp, mode, &reg);
-        }
-        void enqueue(const FrameInputs& in, const FrameParams& fp, Mode mode, const Registration* reg)
+        /// Enqueues the frame's uploads, stages and downloads; `direct`: the
+        /// synchronous caller's Result, downloaded into without staging.
+        void enqueue(const FrameInputs& in, const FrameParams& fp, Mode mode, const Registration* reg,
+                     Result* direct = nullptr)
         {
             if (full())
                 throw std::logic_error("rgbdgmm: OpenCLBackend: " + std::to_string(slots_.size()) +
@@ -185,6 +184,7 @@ struct OpenCLBackend {
             Slot& s = slots_[head_ % slots_.size()];
             upload(in, s);
             s.registered = mode == Mode::foreground;
+            s.direct = direct;
             cl_mem depth_in = P::has_depth ? s.depth.device.get() : dummy_.get();
             if constexpr (P::has_depth) {
                 if (mode == Mode::raw_depth) depth_in = register_raw_depth(*reg, s);
@@ -296,18 +296,25 @@ struct OpenCLBackend {
             launch(s.registered ? "fuse_registered" : "fuse", k, round_up(static_cast<std::size_t>(plane_), 64),
                    &s.ev_compute);
         }
-        /// Downloads every output of the slot once the frame is computed.
+        /// Downloads every output of the slot once the frame is computed,
+        /// into its staging or straight into s.direct's planes.
         void download(Slot& s)
         {
             cl_event computed = s.ev_compute.get();
             opencl::detail::Event last;
-            for (opencl::detail::Staged* o : s.outputs()) {
+            const std::array<opencl::detail::Staged*, 10> outputs = s.outputs();
+            std::array<std::pair<void*, std::size_t>, 10> direct{};
+            if (s.direct) direct = Slot::planes_of(*s.direct);
+            for (std::size_t k = 0; k < outputs.size(); ++k) {
+                opencl::detail::Staged* o = outputs[k];
                 if (o->bytes == 0) continue;
                 if (!s.registered && (o == &s.registered_mm || o == &s.registered_mask || o == &s.registered_margin))
                     continue;
+                if (s.direct && direct[k].second != o->bytes)
+                    throw std::logic_error("rgbdgmm: OpenCLBackend: a Result plane of another size than the engine's");
                 cl_event e = nullptr;
-                opencl::check(clEnqueueReadBuffer(download_.get(), o->device.get(), CL_FALSE, 0, o->bytes, o->host, 1,
-                                                  &computed, &e),
+                opencl::check(clEnqueueReadBuffer(download_.get(), o->device.get(), CL_FALSE, 0, o->bytes,
+                                                  s.direct ? direct[k].first : o->host, 1, &computed, &e),
                               "clEnqueueReadBuffer");
                 last.reset(e);
             }
@@ -414,8 +421,9 @@ struct OpenCLBackend {
             Slot& s = slots_[tail_ % slots_.size()];
             cl_event e = s.ev_download.get();
             opencl::check(clWaitForEvents(1, &e), "clWaitForEvents");
-            auto copy = [](const opencl::detail::Staged& from, auto& plane) {
-                if (from.bytes) std::memcpy(plane.data.data(), from.host, from.bytes);
+            // A synchronous frame was downloaded into `out` itself.
+            auto copy = [&s](const opencl::detail::Staged& from, auto& plane) {
+                if (from.bytes && !s.direct) std::memcpy(plane.data.data(), from.host, from.bytes);
             };
             if constexpr (P::has_colour) {
                 copy(s.colour_mask, out.colour_mask);
@@ -437,6 +445,7 @@ struct OpenCLBackend {
             else
                 out.fused_mask.data = P::has_colour ? out.colour_mask.data : out.depth_mask.data;
             s.busy = false;
+            s.direct = nullptr;
             s.ev_up_colour.reset();
             s.ev_up_depth.reset();
             s.ev_compute.reset();

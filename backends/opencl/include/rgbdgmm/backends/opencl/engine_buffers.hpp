@@ -9,11 +9,13 @@
 
 #include <array>
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 #include "rgbdgmm/backends/opencl/error.hpp"
 #include "rgbdgmm/backends/opencl/handle.hpp"
 #include "rgbdgmm/backends/opencl/staging.hpp"
+#include "rgbdgmm/frame.hpp"
 #include "rgbdgmm/registration.hpp"
 #include "rgbdgmm/state.hpp"
 
@@ -70,11 +72,22 @@ struct Slot {
     Event ev_up_colour, ev_up_depth, ev_compute, ev_download;
     bool busy = false;
     bool registered = false;  ///< this frame downloads the registered planes
+    /// A synchronous frame's Result: the downloads go straight into its
+    /// planes instead of through the staging (one copy less); null otherwise.
+    Result* direct = nullptr;
 
     std::array<Staged*, 10> outputs()  // an array: download() asks for it every frame
     {
         return {&colour_mask, &colour_margin,  &colour_chroma,   &colour_hue,       &depth_mask,
                 &depth_margin, &fused_mask,    &registered_mm,   &registered_mask, &registered_margin};
+    }
+    /// The planes of `r` that outputs() download into, in the same order, with their sizes in bytes.
+    static std::array<std::pair<void*, std::size_t>, 10> planes_of(Result& r)
+    {
+        auto plane = [](auto& p) { return std::pair<void*, std::size_t>(p.data.data(), p.data.size() * sizeof(p.data[0])); };
+        return {plane(r.colour_mask),   plane(r.colour_margin), plane(r.colour_chroma),         plane(r.colour_hue),
+                plane(r.depth_mask),    plane(r.depth_margin),  plane(r.fused_mask),            plane(r.registered_depth_mm),
+                plane(r.registered_depth_mask), plane(r.registered_depth_margin)};
     }
     /// The depth planes fusion reads: the registered ones in the foreground order.
     cl_mem fusion_depth_mask() const { return registered ? registered_mask.device.get() : depth_mask.device.get(); }
