@@ -22,7 +22,7 @@ function(rgbdgmm_add_test name)
         endif()
     endforeach()
     target_link_libraries(test_${name} PRIVATE rgbdgmm_test_main rgbdgmm::rgbdgmm ${libs})
-    # The shared test headers (cross_check.hpp, scratch_dir.hpp, ...) for tests in other folders too.
+    # The shared test headers (cross_check.hpp, test_files.hpp, ...) for tests in other folders too.
     target_include_directories(test_${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
     target_compile_definitions(test_${name} PRIVATE RGBDGMM_SHARED_DATA="${RGBDGMM_SHARED_DATA}")
     add_test(NAME ${name} COMMAND test_${name})

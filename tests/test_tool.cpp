@@ -28,7 +28,7 @@
 #error "RGBDGMM_TOOL must name the built rgbdgmm program"
 #endif
 
-#include "scratch_dir.hpp"
+#include "test_files.hpp"
 
 namespace fs = std::filesystem;
 
@@ -36,13 +36,7 @@ namespace {
 
 fs::path scratch() { return xcheck::scratch_dir("rgbdgmm_test_tool_"); }
 
-std::string read_text(const fs::path& p)
-{
-    std::ifstream f(p, std::ios::binary);
-    std::ostringstream os;
-    os << f.rdbuf();
-    return os.str();
-}
+using xcheck::read_text;
 
 struct Run {
     int status = -1;

@@ -5,6 +5,7 @@
 // process through gst_parse_launch and the bus.
 #include <doctest/doctest.h>
 
+#include <rgbdgmm/fusion_list.hpp>
 #include <rgbdgmm/io/synth.hpp>
 #include <rgbdgmm/io/writer.hpp>
 #include <rgbdgmm/opencv/calibration.hpp>
@@ -32,7 +33,7 @@
 #error "the test needs the tool, the plugin folder, gst-launch-1.0 and the backend names"
 #endif
 
-#include "scratch_dir.hpp"
+#include "test_files.hpp"
 
 namespace fs = std::filesystem;
 
@@ -65,15 +66,9 @@ std::vector<std::string> backends()
     return out;
 }
 
-const std::vector<std::string> fusion_rules = {"list1", "veto", "margin", "chroma"};
+const std::vector<std::string> fusion_rules = rgbdgmm::fusion_rule_names<rgbdgmm::BuiltInFusionRules>();
 
-std::string read_text(const fs::path& p)
-{
-    std::ifstream f(p, std::ios::binary);
-    std::ostringstream os;
-    os << f.rdbuf();
-    return os.str();
-}
+using xcheck::read_text;
 
 struct Run {
     int status = -1;

@@ -1,9 +1,12 @@
-// tests/scratch_dir.hpp - a test program's own scratch folder.
+// tests/test_files.hpp - files for test programs: a scratch folder of their
+// own, and a file's text.
 #pragma once
 
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <system_error>
 
@@ -28,6 +31,15 @@ inline const std::filesystem::path& scratch_dir(const std::string& prefix)
     };
     static const Folder folder(std::filesystem::temp_directory_path() / (prefix + std::to_string(::getpid())));
     return folder.path;
+}
+
+/// The whole of a file's bytes ("" where it cannot be read).
+inline std::string read_text(const std::filesystem::path& p)
+{
+    std::ifstream f(p, std::ios::binary);
+    std::ostringstream os;
+    os << f.rdbuf();
+    return os.str();
 }
 
 }  // namespace xcheck
