@@ -17,7 +17,9 @@
 // Threaded rows run with 1, 2 and all hardware threads (threaded1, threaded2,
 // threaded); OpenCL's apply() rows are opencl_sync, its pipelined
 // (submit/receive) rows opencl_pipelined, and opencl_one_lane its apply()
-// rows at one pixel per work-item (what the mixture stages' lanes gain).
+// rows at one pixel per work-item (what the mixture stages' lanes gain),
+// opencl_masks its apply() rows downloading the masks alone
+// (OpenCLBackend::Outputs::masks, as the summary's OpenCL pairs run).
 // Each run learns warmup_frames() frames (60 up to 640x480), then times one
 // frame per iteration.
 //
@@ -187,12 +189,7 @@ public:
         double frames = 0.0;
         if (P::has_colour) frames += s.pixels() * 3;
         if (P::has_depth) frames += static_cast<double>(seg_->depth_width()) * seg_->depth_height() * 2;
-        const Result& r = seg_->result();
-        const double results = plane_bytes(r.colour_mask) + plane_bytes(r.depth_mask) + plane_bytes(r.fused_mask) +
-                               plane_bytes(r.colour_margin) + plane_bytes(r.colour_chroma) + plane_bytes(r.colour_hue) +
-                               plane_bytes(r.depth_margin) + plane_bytes(r.registered_depth_mask) +
-                               plane_bytes(r.registered_depth_margin) + plane_bytes(r.registered_depth_mm);
-        bytes_ = 2.0 * state + frames + results;
+        bytes_ = 2.0 * state + frames;
     }
     void frame(std::uint64_t i) override
     {
@@ -204,7 +201,16 @@ public:
             seg_->apply(f_.depth(i));
         benchmark::DoNotOptimize(seg_->result().fused_mask.data.data());
     }
-    double bytes_per_frame() const override { return bytes_; }
+    /// The Result's planes as the last frame left them (a backend may
+    /// bring back fewer: OpenCLBackend::Outputs::masks).
+    double bytes_per_frame() const override
+    {
+        const Result& r = seg_->result();
+        return bytes_ + plane_bytes(r.colour_mask) + plane_bytes(r.depth_mask) + plane_bytes(r.fused_mask) +
+               plane_bytes(r.colour_margin) + plane_bytes(r.colour_chroma) + plane_bytes(r.colour_hue) +
+               plane_bytes(r.depth_margin) + plane_bytes(r.registered_depth_mask) +
+               plane_bytes(r.registered_depth_margin) + plane_bytes(r.registered_depth_mm);
+    }
 
 protected:
     static std::unique_ptr<Segmenter<P, Backend>> make_segmenter(Size s, const RegistrationOrder* registration,
@@ -219,7 +225,7 @@ protected:
     }
     const bench::FrameRing& f_;
     std::unique_ptr<Segmenter<P, Backend>> seg_;
-    double bytes_ = 0.0;
+    double bytes_ = 0.0;  ///< the model read and written, the frames read
 };
 
 /// Frames in flight (Segmenter::submit / receive): one submitted per frame,
@@ -550,10 +556,26 @@ struct has_lane_count : std::false_type {};
 template <class O>
 struct has_lane_count<O, std::void_t<decltype(std::declval<O&>().lanes)>> : std::true_type {};
 
+/// Backends whose Options choose what is downloaded (OpenCLBackend::Options::outputs).
+template <class O, class = void>
+struct has_output_choice : std::false_type {};
+template <class O>
+struct has_output_choice<O, std::void_t<decltype(std::declval<O&>().outputs)>> : std::true_type {};
+
+/// Options that bring back the masks alone, where a backend can.
+template <class Backend>
+typename Backend::Options masks_only()
+{
+    typename Backend::Options options{};
+    if constexpr (has_output_choice<typename Backend::Options>::value) options.outputs = Backend::Outputs::masks;
+    return options;
+}
+
 /// The configurations benchmarked: every backend built; one, two and all
 /// hardware threads where it takes a count; a backend with a pipeline also
 /// overlapped (its apply() rows are then <name>_sync); one with a lane count
-/// also one pixel per work-item (<name>_one_lane: what the lanes gain).
+/// also one pixel per work-item (<name>_one_lane: what the lanes gain); one
+/// that can download the masks alone also so (<name>_masks).
 /// f(tag, name, options, main): main for the backend's default configuration.
 template <class F>
 void for_each_configuration(F&& f)
@@ -576,6 +598,7 @@ void for_each_configuration(F&& f)
             options.lanes = 1;
             f(tag, name + "_one_lane", options, false);
         }
+        if constexpr (has_output_choice<typename Backend::Options>::value) f(tag, name + "_masks", masks_only<Backend>(), false);
     });
 }
 
@@ -659,12 +682,14 @@ std::vector<std::pair<std::string, PairSpec>> register_pairs(const std::vector<S
             ours<Fused, ThreadedBackend>(all_threads, &foreground), mog2(true, true));
 #endif
 #ifdef RGBDGMM_HAVE_BACKEND_OPENCL
+        // Masks alone, as MOG2 gives: each side downloads its masks only.
+        const OpenCLBackend::Options masks = masks_only<OpenCLBackend>();
         add(s, "opencl_colour_vs_mog2_ocl_colour", {"OpenCL colour", "MOG2 OpenCL colour", ">= 1.5"},
-            ours<Colour, OpenCLBackend>(OpenCLBackend::Options{}), mog2_ocl(false));
+            ours<Colour, OpenCLBackend>(masks), mog2_ocl(false));
         add(s, "opencl_fused_vs_mog2_ocl_colour_depth", {"OpenCL colour + depth", "MOG2 OpenCL colour + depth", ">= 1.5"},
-            ours<Fused, OpenCLBackend>(OpenCLBackend::Options{}), mog2_ocl(true));
+            ours<Fused, OpenCLBackend>(masks), mog2_ocl(true));
         add(s, "opencl_full_vs_mog2_ocl_colour_depth", {"OpenCL full pipeline", "MOG2 OpenCL colour + depth", ""},
-            ours<Fused, OpenCLBackend>(OpenCLBackend::Options{}, &foreground), mog2_ocl(true));
+            ours<Fused, OpenCLBackend>(masks, &foreground), mog2_ocl(true));
 #endif
     }
     return specs;

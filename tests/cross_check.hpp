@@ -529,4 +529,39 @@ inline double schedule_rate(int n)
     return -1.0;
 }
 
+/// 37x19 depth -> 41x23 colour: different focal lengths and principal
+/// points, distortion on both cameras, a rotation of a few degrees and a
+/// 6 cm baseline, so samples collide, cracks open and occlusions appear.
+inline Calibration odd_calibration()
+{
+    Calibration c;
+    c.depth.width = 37;
+    c.depth.height = 19;
+    c.depth.fx = 33.0;
+    c.depth.fy = 31.5;
+    c.depth.cx = 17.8;
+    c.depth.cy = 9.3;
+    c.depth.k1 = -0.12;
+    c.depth.k2 = 0.05;
+    c.depth.p1 = 0.002;
+    c.depth.p2 = -0.001;
+    c.colour.width = 41;
+    c.colour.height = 23;
+    c.colour.fx = 40.5;
+    c.colour.fy = 39.0;
+    c.colour.cx = 20.2;
+    c.colour.cy = 11.6;
+    c.colour.k1 = 0.08;
+    c.colour.k2 = -0.03;
+    c.colour.p2 = 0.0015;
+    c.colour.k3 = 0.01;
+    const double a = 0.05, b = -0.03;  // radians about y, then x
+    Eigen::Matrix3d ry, rx;
+    ry << std::cos(a), 0.0, std::sin(a), 0.0, 1.0, 0.0, -std::sin(a), 0.0, std::cos(a);
+    rx << 1.0, 0.0, 0.0, 0.0, std::cos(b), -std::sin(b), 0.0, std::sin(b), std::cos(b);
+    c.rotation = rx * ry;
+    c.translation = Eigen::Vector3d(0.06, 0.004, -0.01);
+    return c;
+}
+
 }  // namespace xcheck

@@ -146,6 +146,51 @@ TEST_CASE_TEMPLATE("opencl: lane vectors in the mixture stages give the scalar b
     CHECK(runs == 2 * (sanitizing ? 7 : 14));
 }
 
+/// The OpenCL backend with every launch in work-groups of `Size` work-items.
+template <int Size>
+struct OpenCLWorkGroup : BackendCase<OpenCLBackend> {
+    static OpenCLBackend::Options options()
+    {
+        OpenCLBackend::Options o{};
+        o.work_group_size = Size;
+        return o;
+    }
+    static std::string name() { return "opencl(work-group " + std::to_string(Size) + ")"; }
+};
+
+// The other OpenCL checks run the engine's choice (64 on a CPU device such as
+// PoCL, the driver's on a GPU); one work-item per group is the other end.
+TEST_CASE_TEMPLATE("opencl: the work-group size gives the scalar backend's bytes", Case, OpenCLWorkGroup<1>)
+{
+    int runs = 0;
+    auto one = [&](auto tag) {
+        using P = typename decltype(tag)::type;
+        runs += cross_check_scene<Case, P>(37, 19, 60);
+        runs += adversarial_run<Case, P>(16, 7);
+    };
+    for_each_layout<3>(one);
+    CHECK(runs == 2 * 7);
+}
+
+TEST_CASE("opencl: the work-group size is 64 on a CPU device, the driver's on a GPU, or as asked")
+{
+    using P = Policy<Mixtures<3>, ColourBgr8, Depth16>;
+    auto size = [](int wanted) {
+        OpenCLBackend::Options o{};
+        o.work_group_size = wanted;
+        return OpenCLBackend::Engine<P>(32, 6, 32, 6, o).work_group_size();
+    };
+    const opencl::DeviceInfo device = opencl::choose_device(-1, -1);
+    int cpu_choice = 64;
+    while (static_cast<std::size_t>(cpu_choice) > device.max_work_group_size) cpu_choice /= 2;
+    CHECK(size(0) == (device.gpu ? 0 : cpu_choice));
+    CHECK(size(8) == 8);
+    CHECK(size(1) == 1);
+    CHECK_THROWS_WITH_AS(size(3), doctest::Contains("work_group_size = 3; expected 0"), std::invalid_argument);
+    CHECK_THROWS_WITH_AS(size(128), doctest::Contains("a power of two from 1 to 64"), std::invalid_argument);
+    CHECK_THROWS_AS(size(-1), std::invalid_argument);
+}
+
 TEST_CASE("opencl: the lane count is the largest power of two that divides both grids, 1 when asked")
 {
     using P = Policy<Mixtures<3>, ColourBgr8, Depth16>;
@@ -166,6 +211,95 @@ TEST_CASE("opencl: the lane count is the largest power of two that divides both 
     CHECK(lanes(0, 64, 4, 64, 4) * 2 > preferred);
     CHECK_THROWS_WITH_AS(lanes(17, 32, 6, 32, 6), doctest::Contains("lanes = 17; expected 0"), std::invalid_argument);
     CHECK_THROWS_AS(lanes(-1, 32, 6, 32, 6), std::invalid_argument);
+}
+
+namespace {
+
+/// Every mask of `got` equals `ref`'s, and its float planes are empty (what
+/// OpenCLBackend::Outputs::masks promises).
+bool masks_alone_equal(const Result& ref, const Result& got, std::string& report)
+{
+    bool ok = compare_result_plane(ref.colour_mask, got.colour_mask, "colour_mask", report);
+    ok &= compare_result_plane(ref.depth_mask, got.depth_mask, "depth_mask", report);
+    ok &= compare_result_plane(ref.fused_mask, got.fused_mask, "fused_mask", report);
+    ok &= compare_result_plane(ref.registered_depth_mask, got.registered_depth_mask, "registered_depth_mask", report);
+    for (const Plane<float>* p : {&got.colour_margin, &got.colour_chroma, &got.colour_hue, &got.depth_margin,
+                                  &got.registered_depth_margin, &got.registered_depth_mm})
+        if (!p->empty() || p->width != 0) {
+            report += "a float plane was downloaded\n";
+            ok = false;
+        }
+    return ok;
+}
+
+OpenCLBackend::Options masks_only(int pipeline_depth = 3)
+{
+    OpenCLBackend::Options o;
+    o.outputs = OpenCLBackend::Outputs::masks;
+    o.pipeline_depth = pipeline_depth;
+    return o;
+}
+
+}  // namespace
+
+TEST_CASE("opencl: Outputs::masks brings back the masks alone, with the scalar backend's bytes")
+{
+    using P = Policy<Mixtures<3>, ColourBgr8, Depth16>;
+    const int frames = 60;
+    auto each_frame = [&](auto& ref, auto& got, auto&& apply, const char* what) {
+        for (int n = 0; n < frames; ++n) {
+            const Result& r = apply(ref, n);
+            const Result& g = apply(got, n);
+            std::string report;
+            REQUIRE_MESSAGE(masks_alone_equal(r, g, report), what << ", frame " << n << ":\n" << report);
+            REQUIRE_MESSAGE(compare_state(ref.state(), got.state(), report), what << ", frame " << n << ":\n" << report);
+        }
+    };
+    SUBCASE("one grid, apply()")
+    {
+        Scene scene(41, 23);
+        Segmenter<P, Reference> ref(41, 23);
+        Segmenter<P, OpenCLBackend> got(41, 23, Params{}, masks_only());
+        each_frame(ref, got, [&](auto& seg, int n) -> const Result& {
+            scene.render(n);
+            return seg.apply(scene.colour(), scene.depth16(), schedule_rate(n));
+        }, "apply");
+    }
+    SUBCASE("calibrated, both orders")
+    {
+        const Calibration c = odd_calibration();
+        Scene colour(c.colour.width, c.colour.height);
+        Scene depth(c.depth.width, c.depth.height);
+        for (RegistrationOrder order : {RegistrationOrder::foreground, RegistrationOrder::raw_depth}) {
+            Segmenter<P, Reference> ref(c, Params{}, order);
+            Segmenter<P, OpenCLBackend> got(c, Params{}, order, RegistrationOptions{}, masks_only());
+            each_frame(ref, got, [&](auto& seg, int n) -> const Result& {
+                colour.render(n);
+                depth.render(n);
+                return seg.apply(colour.colour(), depth.depth16());
+            }, order == RegistrationOrder::foreground ? "foreground order" : "raw-depth order");
+        }
+    }
+    SUBCASE("pipelined, two frames in flight")
+    {
+        Scene scene(41, 23);
+        Segmenter<P, Reference> ref(41, 23);
+        Segmenter<P, OpenCLBackend> got(41, 23, Params{}, masks_only(2));
+        std::vector<Result> expected;
+        for (int n = 0; n < frames; ++n) {
+            scene.render(n);
+            expected.push_back(ref.apply(scene.colour(), scene.depth16()));
+            got.submit(scene.colour(), scene.depth16());
+            if (got.full() || n + 1 == frames)
+                while (got.in_flight() > 0) {
+                    const std::size_t k = expected.size() - static_cast<std::size_t>(got.in_flight());
+                    std::string report;
+                    REQUIRE_MESSAGE(masks_alone_equal(expected[k], got.receive(), report), "frame " << k << ":\n" << report);
+                }
+        }
+        std::string report;
+        CHECK_MESSAGE(compare_state(ref.state(), got.state(), report), report);
+    }
 }
 
 TEST_CASE("opencl: devices are listed and the chosen one is bit-exact")

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cctype>
+#include <cstddef>
 #include <cstdlib>
 #include <ostream>
 #include <stdexcept>
@@ -58,6 +59,8 @@ struct DeviceInfo {
     bool gpu = false;
     /// CL_DEVICE_PREFERRED_VECTOR_WIDTH_FLOAT: floats per SIMD register.
     int preferred_float_width = 1;
+    /// CL_DEVICE_MAX_WORK_GROUP_SIZE.
+    std::size_t max_work_group_size = 1;
     /// Round-to-nearest, denormals and correctly rounded divide/sqrt (single precision).
     bool bit_exact = false;
     /// What bit-exact mode lacks here (empty when bit_exact).
@@ -102,6 +105,9 @@ inline std::vector<DeviceInfo> list_devices()
             check(clGetDeviceInfo(devices[d], CL_DEVICE_PREFERRED_VECTOR_WIDTH_FLOAT, sizeof width, &width, nullptr),
                   "clGetDeviceInfo");
             info.preferred_float_width = static_cast<int>(width);
+            check(clGetDeviceInfo(devices[d], CL_DEVICE_MAX_WORK_GROUP_SIZE, sizeof info.max_work_group_size,
+                                  &info.max_work_group_size, nullptr),
+                  "clGetDeviceInfo");
             cl_device_fp_config fp = 0;
             check(clGetDeviceInfo(devices[d], CL_DEVICE_SINGLE_FP_CONFIG, sizeof fp, &fp, nullptr), "clGetDeviceInfo");
             if (!(fp & CL_FP_ROUND_TO_NEAREST)) info.missing += "round-to-nearest; ";

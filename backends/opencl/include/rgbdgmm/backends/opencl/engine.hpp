@@ -59,6 +59,16 @@ namespace rgbdgmm {
 /// Backend tag: OpenCL device (see rgbdgmm/backends/opencl.hpp).
 struct OpenCLBackend {
     static constexpr const char* name = "opencl";
+    /// What a frame brings back from the device into its Result.
+    enum class Outputs {
+        all,    ///< every plane
+        /// The masks alone (colour, depth, fused, registered depth mask). The
+        /// float planes (margins, colour evidence, registered depth) are
+        /// computed and used on the device but not downloaded, and the
+        /// Result's are empty: a quarter of the bytes for a colour frame, for
+        /// callers that read masks only (as OpenCV's MOG2 returns).
+        masks,
+    };
     struct Options {
         int platform = -1;  ///< with device: an explicit choice; -1 = environment / default
         int device = -1;
@@ -74,6 +84,14 @@ struct OpenCLBackend {
         /// divides both grids' pixel counts (Engine::lanes()). Never changes
         /// a result.
         int lanes = 0;
+        /// What each frame downloads (Outputs). Never changes a mask or the model.
+        Outputs outputs = Outputs::all;
+        /// Work-items per work-group of every launch: 0 = the engine's choice
+        /// (64 on a CPU device, whose runtime may otherwise make a few large
+        /// groups that leave cores idle; the driver's on a GPU), else a power
+        /// of two from 1 to 64 (every launch's size is a multiple of 64).
+        /// Never changes a result.
+        int work_group_size = 0;
     };
 
     template <class P>
@@ -98,8 +116,18 @@ struct OpenCLBackend {
                                          " cannot reproduce the host's float results (CL_DEVICE_SINGLE_FP_CONFIG lacks " +
                                          info.missing +
                                          "); choose another device or set Options::require_bit_exact = false");
+            const int wg = options.work_group_size;
+            if (wg < 0 || wg > 64 || (wg & (wg - 1)) != 0)
+                throw std::invalid_argument("rgbdgmm: OpenCLBackend: work_group_size = " + std::to_string(wg) +
+                                            "; expected 0 (the engine's choice) or a power of two from 1 to 64");
             ctx_ = opencl::context_for(info);
             lanes_ = choose_lanes(options.lanes > 0 ? options.lanes : info.gpu ? 1 : info.preferred_float_width);
+            if (static_cast<std::size_t>(wg) > info.max_work_group_size)
+                throw std::invalid_argument("rgbdgmm: OpenCLBackend: work_group_size = " + std::to_string(wg) +
+                                            "; the device takes at most " + std::to_string(info.max_work_group_size));
+            work_group_size_ = static_cast<std::size_t>(wg);
+            if (wg == 0 && !info.gpu)
+                for (work_group_size_ = 64; work_group_size_ > info.max_work_group_size;) work_group_size_ /= 2;
             build();
             allocate();
         }
@@ -308,8 +336,7 @@ struct OpenCLBackend {
             for (std::size_t k = 0; k < outputs.size(); ++k) {
                 opencl::detail::Staged* o = outputs[k];
                 if (o->bytes == 0) continue;
-                if (!s.registered && (o == &s.registered_mm || o == &s.registered_mask || o == &s.registered_margin))
-                    continue;
+                if (!downloads(s, o)) continue;
                 if (s.direct && direct[k].second != o->bytes)
                     throw std::logic_error("rgbdgmm: OpenCLBackend: a Result plane of another size than the engine's");
                 cl_event e = nullptr;
@@ -320,6 +347,16 @@ struct OpenCLBackend {
             }
             s.ev_download = std::move(last);
             clFlush(download_.get());
+        }
+
+        /// Whether the frame in `s` downloads output `o`: the registered
+        /// planes only for a registered frame, the float planes only with
+        /// Outputs::all.
+        bool downloads(const Slot& s, const opencl::detail::Staged* o) const
+        {
+            if (!s.registered && (o == &s.registered_mm || o == &s.registered_mask || o == &s.registered_margin))
+                return false;
+            return options_.outputs == Outputs::all || !s.is_float_plane(o);
         }
 
         /// One launch of `k` over `global` work-items on the compute queue,
@@ -334,7 +371,8 @@ struct OpenCLBackend {
             for (cl_event e : after)
                 if (e) waits[count++] = e;
             cl_event ev = nullptr;
-            const cl_int st = clEnqueueNDRangeKernel(compute_.get(), k, 1, nullptr, &global, nullptr, count,
+            const std::size_t* local = work_group_size_ > 0 ? &work_group_size_ : nullptr;
+            const cl_int st = clEnqueueNDRangeKernel(compute_.get(), k, 1, nullptr, &global, local, count,
                                                      count ? waits : nullptr, done ? &ev : nullptr);
             if (st != CL_SUCCESS) opencl::check(st, (std::string("clEnqueueNDRangeKernel(") + stage + ")").c_str());
             if (done) done->reset(ev);
@@ -422,8 +460,11 @@ struct OpenCLBackend {
             cl_event e = s.ev_download.get();
             opencl::check(clWaitForEvents(1, &e), "clWaitForEvents");
             // A synchronous frame was downloaded into `out` itself.
-            auto copy = [&s](const opencl::detail::Staged& from, auto& plane) {
-                if (from.bytes && !s.direct) std::memcpy(plane.data.data(), from.host, from.bytes);
+            auto copy = [&](const opencl::detail::Staged& from, auto& plane) {
+                if (!downloads(s, &from))
+                    plane = std::decay_t<decltype(plane)>{};  // Outputs::masks: empty, nothing stale (freed once)
+                else if (from.bytes && !s.direct)
+                    std::memcpy(plane.data.data(), from.host, from.bytes);
             };
             if constexpr (P::has_colour) {
                 copy(s.colour_mask, out.colour_mask);
@@ -501,6 +542,9 @@ struct OpenCLBackend {
         const std::string& build_options() const { return build_options_; }
         /// Pixels per work-item of the mixture stages (Options::lanes).
         int lanes() const { return lanes_; }
+        /// Work-items per work-group of every launch; 0 = the driver's choice
+        /// (Options::work_group_size).
+        int work_group_size() const { return static_cast<int>(work_group_size_); }
         /// engine_contract.hpp: the rows as `streams` cameras' frames.
         void set_streams(int streams)
         {
@@ -638,6 +682,7 @@ struct OpenCLBackend {
         int streams_ = 1;
         opencl::detail::Mem fusion_counts_;  ///< the frame context's two counts per stream (rgbdgmm_fusion_count_stage)
         std::size_t count_stride_ = 64;      ///< counting work-items per stream
+        std::size_t work_group_size_ = 0;    ///< every launch's local size; 0 = the driver's
         std::vector<Slot> slots_;
         std::uint64_t head_ = 0;
         std::uint64_t tail_ = 0;

@@ -89,6 +89,13 @@ struct Slot {
                 plane(r.depth_mask),    plane(r.depth_margin),  plane(r.fused_mask),            plane(r.registered_depth_mm),
                 plane(r.registered_depth_mask), plane(r.registered_depth_margin)};
     }
+    /// The margins, the colour evidence and the registered depth: the
+    /// outputs that are not masks.
+    bool is_float_plane(const Staged* o) const
+    {
+        return o == &colour_margin || o == &colour_chroma || o == &colour_hue || o == &depth_margin ||
+               o == &registered_mm || o == &registered_margin;
+    }
     /// The depth planes fusion reads: the registered ones in the foreground order.
     cl_mem fusion_depth_mask() const { return registered ? registered_mask.device.get() : depth_mask.device.get(); }
     cl_mem fusion_depth_margin() const
