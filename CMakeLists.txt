@@ -71,8 +71,9 @@ if(OpenCV_FOUND)
     target_include_directories(rgbdgmm_opencv INTERFACE
         $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/opencv/include>
         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+    # OpenCV's imported targets carry their include folder: the installed
+    # target names no absolute path of this machine.
     target_link_libraries(rgbdgmm_opencv INTERFACE rgbdgmm_core ${OpenCV_LIBS})
-    target_include_directories(rgbdgmm_opencv INTERFACE ${OpenCV_INCLUDE_DIRS})
     list(APPEND RGBDGMM_EXPORTED rgbdgmm_opencv)
 endif()
 
