@@ -201,3 +201,47 @@ TEST_CASE("a stream's model moves between a batch and a segmenter of its own, th
     CHECK_THROWS_WITH_AS(batch.set_state(1, other_size.state()), doctest::Contains("does not match one stream"),
                          std::invalid_argument);
 }
+
+TEST_CASE("set_states rebuilds a batch with other streams, each carrying its model")
+{
+    using P = Policy<Mixtures<3>, ColourBgr8, Depth16>;
+    const int w = 18, h = 9;
+    Scene s0(w, h, 11u), s1(w, h, 12u), s2(w, h, 13u);
+    StreamBatch<P, ScalarBackend> three(3, w, h);
+    Segmenter<P, ScalarBackend> ref0(w, h), ref2(w, h);
+    for (int n = 0; n < 25; ++n) {
+        s0.render(n);
+        s1.render(n + 40);
+        s2.render(n + 80);
+        three.apply({s0.colour(), s1.colour(), s2.colour()}, {s0.depth16(), s1.depth16(), s2.depth16()});
+        ref0.apply(s0.colour(), s0.depth16());
+        ref2.apply(s2.colour(), s2.depth16());
+    }
+    // Stream 1 leaves: streams 0 and 2 go on in a batch of two, from the models of the three.
+    StreamBatch<P, ScalarBackend> two(2, w, h);
+    two.set_states({three.state(0), three.state(2)});
+    CHECK(two.frames_seen() == 25);
+    for (int n = 25; n < 50; ++n) {
+        s0.render(n);
+        s2.render(n + 80);
+        two.apply({s0.colour(), s2.colour()}, {s0.depth16(), s2.depth16()});
+        ref0.apply(s0.colour(), s0.depth16());
+        ref2.apply(s2.colour(), s2.depth16());
+        REQUIRE(same_mask(two.fused_mask(0), ref0.result().fused_mask));
+        REQUIRE(same_mask(two.fused_mask(1), ref2.result().fused_mask));
+    }
+    std::string report;
+    CHECK_MESSAGE(compare_state(ref0.state(), two.state(0), report), report);
+    CHECK_MESSAGE(compare_state(ref2.state(), two.state(1), report), report);
+
+    // Refused, the batch untouched: a count other than one per stream, another
+    // clock, another shape.
+    Segmenter<P, ScalarBackend> younger(w, h), other_size(w + 1, h);
+    CHECK_THROWS_WITH_AS(two.set_states({ref0.state()}), doctest::Contains("1 states; expected one per stream, 2"),
+                         std::invalid_argument);
+    CHECK_THROWS_WITH_AS(two.set_states({ref0.state(), younger.state()}),
+                         doctest::Contains("stream 1 has seen 0 frames, stream 0 50"), std::invalid_argument);
+    CHECK_THROWS_WITH_AS(two.set_states({other_size.state(), ref2.state()}),
+                         doctest::Contains("stream 0: the state's shape"), std::invalid_argument);
+    CHECK_MESSAGE(compare_state(ref0.state(), two.state(0), report), report);
+}

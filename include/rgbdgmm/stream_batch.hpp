@@ -135,6 +135,38 @@ public:
         seg_.set_state(all);  // checks the values, as Segmenter::set_state does
     }
 
+    /// Every stream's model at once, states[s] for stream s (a batch rebuilt
+    /// with other streams, each carrying its model): they must have seen the
+    /// same number of frames, which the batch then has seen too.
+    void set_states(const std::vector<State>& states)
+    {
+        if (states.size() != static_cast<std::size_t>(streams_))
+            throw std::invalid_argument("rgbdgmm: StreamBatch::set_states: " + std::to_string(states.size()) +
+                                        " states; expected one per stream, " + std::to_string(streams_));
+        const State shape = single_shape();
+        State all = seg_.state();
+        for (int s = 0; s < streams_; ++s) {
+            const State& one = states[static_cast<std::size_t>(s)];
+            const std::string stream = "stream " + std::to_string(s);
+            if (!shape.same_shape(one))
+                throw std::invalid_argument("rgbdgmm: StreamBatch::set_states: " + stream +
+                                            ": the state's shape (modes, channels, sizes) does not match one stream of "
+                                            "this batch");
+            if (one.frames_seen != states.front().frames_seen)
+                throw std::invalid_argument("rgbdgmm: StreamBatch::set_states: " + stream + " has seen " +
+                                            std::to_string(one.frames_seen) + " frames, stream 0 " +
+                                            std::to_string(states.front().frames_seen) +
+                                            " (the streams advance together)");
+            if (!one.policy.empty() && one.policy != all.policy)
+                throw std::invalid_argument("rgbdgmm: StreamBatch::set_states: " + stream +
+                                            ": the state belongs to policy " + one.policy.describe() +
+                                            "; this batch's is " + all.policy.describe());
+            copy_stream(one, all, s, true);
+        }
+        all.frames_seen = states.front().frames_seen;
+        seg_.set_state(all);
+    }
+
     const Params& params() const { return seg_.params(); }
     /// New parameters for every stream from the next frame; the models are kept.
     void set_params(const Params& p) { seg_.set_params(p); }
