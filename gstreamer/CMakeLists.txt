@@ -30,7 +30,7 @@ get_target_property(gst_includes PkgConfig::RGBDGMM_GST INTERFACE_INCLUDE_DIRECT
 set_target_properties(PkgConfig::RGBDGMM_GST PROPERTIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES "${gst_includes}")
 
 set(RGBDGMM_GSTREAMER_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/plugins)
-add_library(gstrgbdgmm MODULE src/plugin.cpp src/settings.cpp src/segment.cpp src/rgbd.cpp)
+add_library(gstrgbdgmm MODULE src/plugin.cpp src/settings.cpp src/group.cpp src/segment.cpp src/rgbd.cpp)
 target_link_libraries(gstrgbdgmm PRIVATE PkgConfig::RGBDGMM_GST rgbdgmm::backends rgbdgmm::opencv)
 target_compile_definitions(gstrgbdgmm PRIVATE RGBDGMM_VERSION="${PROJECT_VERSION}")
 set_target_properties(gstrgbdgmm PROPERTIES

@@ -11,33 +11,55 @@
 // frame of no readings, all 0). The output follows the colour stream: it ends
 // with it, and depth after the last colour frame is dropped.
 #include "elements.hpp"
+#include "group.hpp"
 #include "settings.hpp"
 
 #include <rgbdgmm/opencv/detail/any_model.hpp>
 
 #include <memory>
 #include <optional>
+#include <utility>
+#include <vector>
 
 namespace {
 
 using namespace rgbdgmm_gst;
 using rgbdgmm::detail::AnyModel;
 
+/// f(type_tag<P>, backend_tag<Backend>) for the policy and backend the settings pick.
+template <class F>
+auto with_rgbd_policy(const Settings& s, F&& f)
+{
+    return rgbdgmm::with_backend<rgbdgmm::BuiltBackends>(s.backend, [&](auto backend) {
+        return rgbdgmm::detail::with_mixtures(s.mixtures, [&](auto modes) {
+            using M = rgbdgmm::Mixtures<decltype(modes)::value>;
+            return rgbdgmm::with_fusion_rule<rgbdgmm::BuiltInFusionRules>(s.fusion, [&](auto rule) {
+                using P = rgbdgmm::Policy<M, rgbdgmm::ColourBgr8, rgbdgmm::Depth16, typename decltype(rule)::type>;
+                return f(rgbdgmm::type_tag<P>{}, backend);
+            });
+        });
+    });
+}
+
 std::unique_ptr<AnyModel> make_rgbd_model(const Settings& s, const std::optional<rgbdgmm::Calibration>& calibration,
                                           int width, int height)
 {
-    return rgbdgmm::with_backend<rgbdgmm::BuiltBackends>(s.backend, [&](auto backend) -> std::unique_ptr<AnyModel> {
+    return with_rgbd_policy(s, [&](auto policy, auto backend) -> std::unique_ptr<AnyModel> {
+        using P = typename decltype(policy)::type;
         using Backend = typename decltype(backend)::type;
-        return rgbdgmm::detail::with_mixtures(s.mixtures, [&](auto modes) -> std::unique_ptr<AnyModel> {
-            using M = rgbdgmm::Mixtures<decltype(modes)::value>;
-            return rgbdgmm::with_fusion_rule<rgbdgmm::BuiltInFusionRules>(
-                s.fusion, [&](auto rule) -> std::unique_ptr<AnyModel> {
-                    using P = rgbdgmm::Policy<M, rgbdgmm::ColourBgr8, rgbdgmm::Depth16, typename decltype(rule)::type>;
-                    return std::make_unique<rgbdgmm::detail::Model<P, Backend>>(
-                        width, height, s.params(), calibration, rgbdgmm::RegistrationOrder::foreground);
-                });
-        });
+        return std::make_unique<rgbdgmm::detail::Model<P, Backend>>(width, height, s.params(), calibration,
+                                                                      rgbdgmm::RegistrationOrder::foreground);
     });
+}
+
+BatchFactory rgbd_batch_factory(const Settings& s)
+{
+    return [s](int streams, int width, int height) {
+        return with_rgbd_policy(s, [&](auto policy, auto backend) -> std::unique_ptr<AnyBatch> {
+            return std::make_unique<Batch<typename decltype(policy)::type, typename decltype(backend)::type>>(
+                streams, width, height, s.params());
+        });
+    };
 }
 
 /// A buffer reference released with its scope.
@@ -94,7 +116,10 @@ struct RgbdState {
     Settings running;
     std::optional<rgbdgmm::Calibration> calibration;
     std::optional<rgbdgmm::State> pending_state;
-    std::unique_ptr<AnyModel> model;
+    std::unique_ptr<AnyModel> model;  ///< the element's own model: without a group, or alone
+    std::unique_ptr<GroupMember> member;  ///< with a group
+    std::vector<std::uint8_t> group_mask;  ///< the group's mask of this element's last frame
+    bool had_frame = false;  ///< the state file is saved only for a stream that ran
     std::optional<GstVideoInfo> colour_info, depth_info, out_info;
     BufferRef held_depth;  ///< the last depth frame, with the caps it came with
     GstVideoInfo held_info{};
@@ -180,6 +205,19 @@ gboolean start(GstAggregator* agg)
         check(st.running, true);
         st.calibration = load_calibration(st.running.calibration);
         st.pending_state = load_state_if_present(st.running.state_file);
+        st.member.reset();
+        st.had_frame = false;
+        if (!st.running.group.empty()) {
+            if (st.calibration)
+                throw ElementError(ErrorKind::settings,
+                                   "rgbdgmmrgbd: property calibration = '" + st.running.calibration + "' with group '" +
+                                       st.running.group +
+                                       "': a group's batch takes depth on the colour grid; register depth upstream or "
+                                       "leave group empty");
+            st.member = std::make_unique<GroupMember>(element_of(self), "rgbdgmmrgbd", st.running,
+                                                      std::exchange(st.pending_state, std::nullopt),
+                                                      rgbd_batch_factory(st.running));
+        }
     });
 }
 
@@ -187,6 +225,7 @@ gboolean stop(GstAggregator* agg)
 {
     RgbdgmmRgbd* self = self_of(agg);
     return guarded(element_of(self), [&] {
+        self->state->member.reset();
         forget_stream(*self->state);
         self->state->pending_state.reset();
     });
@@ -205,6 +244,15 @@ GstFlowReturn flush(GstAggregator* agg)
 gboolean sink_event(GstAggregator* agg, GstAggregatorPad* pad, GstEvent* event)
 {
     RgbdgmmRgbd* self = self_of(agg);
+    if (GST_EVENT_TYPE(event) == GST_EVENT_FLUSH_START) {
+        // A blocked aggregate() returns; the model comes back at the next frame.
+        if (!guarded(element_of(self), [&] {
+                if (self->state->member) self->state->member->leave();
+            })) {
+            gst_event_unref(event);
+            return FALSE;
+        }
+    }
     if (GST_EVENT_TYPE(event) == GST_EVENT_CAPS) {
         const bool ok = guarded(element_of(self), [&] {
             GstCaps* caps = nullptr;
@@ -283,9 +331,9 @@ GstClockTime get_next_time(GstAggregator* agg)
     return running_time(self->colour_pad, colour.buffer);
 }
 
-/// The model for colour frames of the current caps and depth frames of
-/// depth_width x depth_height; a new size starts a new one, with a warning.
-AnyModel& model_for(RgbdgmmRgbd* self, int width, int height, int depth_width, int depth_height)
+/// Colour frames of width x height and depth frames of depth_width x
+/// depth_height fit the calibration, or are one size without one.
+void check_sizes(RgbdgmmRgbd* self, int width, int height, int depth_width, int depth_height)
 {
     RgbdState& st = *self->state;
     if (st.calibration) {
@@ -303,6 +351,13 @@ AnyModel& model_for(RgbdgmmRgbd* self, int width, int height, int depth_width, i
                                                   "; without a calibration, depth must be registered to colour "
                                                   "(the same size); set calibration to register it");
     }
+}
+
+/// The element's own model for colour frames of width x height; a new size
+/// starts a new one, with a warning; the first one starts from pending_state.
+AnyModel& model_for(RgbdgmmRgbd* self, int width, int height)
+{
+    RgbdState& st = *self->state;
     if (st.model && st.model->width() == width && st.model->height() == height) return *st.model;
     if (st.model)
         post_warning(element_of(self), "rgbdgmmrgbd: frame size changed from " +
@@ -338,7 +393,7 @@ GstFlowReturn segment_frame(RgbdgmmRgbd* self, GstBuffer* colour_buffer, GstCloc
         depth_width = GST_VIDEO_INFO_WIDTH(&st.held_info);
         depth_height = GST_VIDEO_INFO_HEIGHT(&st.held_info);
     }
-    AnyModel& model = model_for(self, width, height, depth_width, depth_height);
+    check_sizes(self, width, height, depth_width, depth_height);
 
     const Settings now = settings_now(self);
     check_live(now);
@@ -351,7 +406,28 @@ GstFlowReturn segment_frame(RgbdgmmRgbd* self, GstBuffer* colour_buffer, GstCloc
     } else {
         depth_mat = cv::Mat::zeros(depth_height, depth_width, CV_16UC1);  // no readings yet
     }
-    const rgbdgmm::Result& r = model.apply(colour.mat(CV_8UC3), depth_mat, now.params(), now.learning_rate);
+    const std::uint8_t* mask = nullptr;
+    int streams = 1;
+    if (st.member && !st.model) {
+        const GroupResult r = st.member->submit(GroupFrame{colour.mat(CV_8UC3), depth_mat, now}, st.group_mask);
+        if (r.outcome == GroupResult::flushing) return GST_FLOW_FLUSHING;
+        if (r.outcome == GroupResult::masks) {
+            mask = st.group_mask.data();
+            streams = r.streams;
+        } else {
+            const std::string notice = st.member->take_notice();
+            if (!notice.empty()) post_warning(element_of(self), "rgbdgmmrgbd: " + notice);
+            if (std::optional<rgbdgmm::State> s = st.member->take_state()) st.pending_state = std::move(s);
+        }
+    }
+    if (!mask)
+        mask = model_for(self, width, height)
+                   .apply(colour.mat(CV_8UC3), depth_mat, now.params(), now.learning_rate)
+                   .fused_mask.data.data();
+    st.had_frame = true;
+    GST_OBJECT_LOCK(self);
+    st.settings.group_streams = static_cast<guint>(streams);
+    GST_OBJECT_UNLOCK(self);
 
     const GstVideoInfo& oi = *st.out_info;
     if (GST_VIDEO_INFO_WIDTH(&oi) != width || GST_VIDEO_INFO_HEIGHT(&oi) != height)
@@ -365,7 +441,7 @@ GstFlowReturn segment_frame(RgbdgmmRgbd* self, GstBuffer* colour_buffer, GstCloc
         GstVideoFrame frame;
         if (!gst_video_frame_map(&frame, &info, out.buffer, GST_MAP_WRITE))
             throw ElementError(ErrorKind::failed, "rgbdgmmrgbd: cannot map the output buffer");
-        rgbdgmm::write_binary_mask(r.fused_mask.data.data(), width, height,
+        rgbdgmm::write_binary_mask(mask, width, height,
                                    static_cast<std::uint8_t*>(GST_VIDEO_FRAME_PLANE_DATA(&frame, 0)),
                                    GST_VIDEO_FRAME_PLANE_STRIDE(&frame, 0));
         gst_video_frame_unmap(&frame);
@@ -396,7 +472,15 @@ GstFlowReturn aggregate_step(RgbdgmmRgbd* self, bool timeout)
         if (!gst_aggregator_pad_is_eos(self->colour_pad)) return GST_AGGREGATOR_FLOW_NEED_DATA;
         if (!st.finished) {
             st.finished = true;
-            if (!st.running.state_file.empty() && st.model) save_state_file(st.model->state(), st.running.state_file);
+            // Leaving hands the stream's model back; kept as the next model too (a seek runs alone on it).
+            std::optional<rgbdgmm::State> s;
+            if (st.member) {
+                st.member->leave();
+                s = st.member->take_state();
+                if (s && !st.model) st.pending_state = s;
+            }
+            if (!s && st.model) s = st.model->state();
+            if (!st.running.state_file.empty() && st.had_frame && s) save_state_file(*s, st.running.state_file);
         }
         return GST_FLOW_EOS;
     }
@@ -449,6 +533,19 @@ GstAggregatorPad* add_sink_pad(RgbdgmmRgbd* self, const char* name)
     return GST_AGGREGATOR_PAD(pad);
 }
 
+/// PAUSED -> READY leaves the group before the base class stops the
+/// aggregating thread, which a group's cycle may be holding.
+GstStateChangeReturn change_state(GstElement* element, GstStateChange transition)
+{
+    RgbdgmmRgbd* self = self_of(element);
+    if (transition == GST_STATE_CHANGE_PAUSED_TO_READY &&
+        !guarded(element, [&] {
+            if (self->state->member) self->state->member->leave();
+        }))
+        return GST_STATE_CHANGE_FAILURE;
+    return GST_ELEMENT_CLASS(rgbdgmm_rgbd_parent_class)->change_state(element, transition);
+}
+
 }  // namespace
 
 static void rgbdgmm_rgbd_class_init(RgbdgmmRgbdClass* klass)
@@ -461,6 +558,7 @@ static void rgbdgmm_rgbd_class_init(RgbdgmmRgbdClass* klass)
     object_class->get_property = get_property;
     object_class->finalize = finalize;
     install_properties(object_class, true);
+    element_class->change_state = change_state;
 
     gst_element_class_set_static_metadata(
         element_class, "rgbdgmm RGB-D segmentation", "Filter/Analyzer/Video",

@@ -3,28 +3,51 @@
 // ColourBgr8, NoDepth>, Backend> behind detail::AnyModel; this translation
 // unit instantiates those policies only.
 #include "elements.hpp"
+#include "group.hpp"
 #include "settings.hpp"
 
 #include <rgbdgmm/opencv/detail/any_model.hpp>
 
 #include <memory>
 #include <optional>
+#include <utility>
+#include <vector>
 
 namespace {
 
 using namespace rgbdgmm_gst;
 using rgbdgmm::detail::AnyModel;
 
-std::unique_ptr<AnyModel> make_colour_model(const Settings& s, int width, int height)
+/// f(type_tag<P>, backend_tag<Backend>) for the policy and backend the settings pick.
+template <class F>
+auto with_colour_policy(const Settings& s, F&& f)
 {
-    return rgbdgmm::with_backend<rgbdgmm::BuiltBackends>(s.backend, [&](auto backend) -> std::unique_ptr<AnyModel> {
-        using Backend = typename decltype(backend)::type;
-        return rgbdgmm::detail::with_mixtures(s.mixtures, [&](auto modes) -> std::unique_ptr<AnyModel> {
+    return rgbdgmm::with_backend<rgbdgmm::BuiltBackends>(s.backend, [&](auto backend) {
+        return rgbdgmm::detail::with_mixtures(s.mixtures, [&](auto modes) {
             using P = rgbdgmm::Policy<rgbdgmm::Mixtures<decltype(modes)::value>, rgbdgmm::ColourBgr8, rgbdgmm::NoDepth>;
-            return std::make_unique<rgbdgmm::detail::Model<P, Backend>>(width, height, s.params(), std::nullopt,
-                                                                          rgbdgmm::RegistrationOrder::foreground);
+            return f(rgbdgmm::type_tag<P>{}, backend);
         });
     });
+}
+
+std::unique_ptr<AnyModel> make_colour_model(const Settings& s, int width, int height)
+{
+    return with_colour_policy(s, [&](auto policy, auto backend) -> std::unique_ptr<AnyModel> {
+        using P = typename decltype(policy)::type;
+        using Backend = typename decltype(backend)::type;
+        return std::make_unique<rgbdgmm::detail::Model<P, Backend>>(width, height, s.params(), std::nullopt,
+                                                                      rgbdgmm::RegistrationOrder::foreground);
+    });
+}
+
+BatchFactory colour_batch_factory(const Settings& s)
+{
+    return [s](int streams, int width, int height) {
+        return with_colour_policy(s, [&](auto policy, auto backend) -> std::unique_ptr<AnyBatch> {
+            return std::make_unique<Batch<typename decltype(policy)::type, typename decltype(backend)::type>>(
+                streams, width, height, s.params());
+        });
+    };
 }
 
 /// The C++ half of the element; the GObject holds a pointer to it.
@@ -33,7 +56,10 @@ struct SegmentState {
     // Streaming thread only, from start() to stop():
     Settings running;  ///< the properties fixed at start()
     std::optional<rgbdgmm::State> pending_state;  ///< the state file's model, for the first frame size
-    std::unique_ptr<AnyModel> model;
+    std::unique_ptr<AnyModel> model;  ///< the element's own model: without a group, or alone
+    std::unique_ptr<GroupMember> member;  ///< with a group
+    std::vector<std::uint8_t> group_mask;  ///< the group's mask of this element's last frame
+    bool had_frame = false;  ///< the state file is saved only for a stream that ran
 };
 
 }  // namespace
@@ -92,6 +118,12 @@ gboolean start(GstBaseTransform* trans)
         check(st.running, false);
         st.pending_state = load_state_if_present(st.running.state_file);
         st.model.reset();
+        st.member.reset();
+        st.had_frame = false;
+        if (!st.running.group.empty())
+            st.member = std::make_unique<GroupMember>(element_of(self), "rgbdgmmsegment", st.running,
+                                                      std::exchange(st.pending_state, std::nullopt),
+                                                      colour_batch_factory(st.running));
     });
 }
 
@@ -99,6 +131,7 @@ gboolean stop(GstBaseTransform* trans)
 {
     RgbdgmmSegment* self = self_of(trans);
     return guarded(element_of(self), [&] {
+        self->state->member.reset();
         self->state->model.reset();
         self->state->pending_state.reset();
     });
@@ -123,63 +156,124 @@ GstCaps* transform_caps(GstBaseTransform* trans, GstPadDirection direction, GstC
     return out;
 }
 
-/// A new frame size starts a new model (with a warning); the same size keeps it.
+/// The element's own model for width x height frames: a new frame size
+/// starts a new one (with a warning), the same size keeps it; the first one
+/// starts from pending_state.
+void ensure_model(RgbdgmmSegment* self, int width, int height)
+{
+    SegmentState& st = *self->state;
+    if (st.model && st.model->width() == width && st.model->height() == height) return;
+    if (st.model)
+        post_warning(element_of(self), "rgbdgmmsegment: frame size changed from " +
+                                           size_text(st.model->width(), st.model->height()) + " to " +
+                                           size_text(width, height) + "; the model starts again");
+    st.model.reset();
+    const Settings& s = st.running;
+    std::unique_ptr<AnyModel> m = make_colour_model(s, width, height);
+    if (st.pending_state) {
+        try {
+            m->set_state(*st.pending_state);
+        } catch (const std::exception& e) {
+            throw ElementError(ErrorKind::format, "rgbdgmmsegment: state-file '" + s.state_file +
+                                                      "' does not fit this stream (BGR " + size_text(width, height) +
+                                                      ", mixtures " + std::to_string(s.mixtures) + "): " + e.what());
+        }
+        st.pending_state.reset();
+    }
+    st.model = std::move(m);
+}
+
+/// Grouped: the model is the group's until the element runs alone.
 gboolean set_info(GstVideoFilter* filter, GstCaps*, GstVideoInfo* in_info, GstCaps*, GstVideoInfo*)
 {
     RgbdgmmSegment* self = self_of(filter);
     return guarded(element_of(self), [&] {
         SegmentState& st = *self->state;
-        const int width = GST_VIDEO_INFO_WIDTH(in_info), height = GST_VIDEO_INFO_HEIGHT(in_info);
-        if (st.model && st.model->width() == width && st.model->height() == height) return;
-        if (st.model)
-            post_warning(element_of(self), "rgbdgmmsegment: frame size changed from " +
-                                               size_text(st.model->width(), st.model->height()) + " to " +
-                                               size_text(width, height) + "; the model starts again");
-        st.model.reset();
-        const Settings& s = st.running;
-        std::unique_ptr<AnyModel> m = make_colour_model(s, width, height);
-        if (st.pending_state) {
-            try {
-                m->set_state(*st.pending_state);
-            } catch (const std::exception& e) {
-                throw ElementError(ErrorKind::format, "rgbdgmmsegment: state-file '" + s.state_file +
-                                                          "' does not fit this stream (BGR " + size_text(width, height) +
-                                                          ", mixtures " + std::to_string(s.mixtures) + "): " + e.what());
-            }
-            st.pending_state.reset();
-        }
-        st.model = std::move(m);
+        if (st.member && !st.model) return;
+        ensure_model(self, GST_VIDEO_INFO_WIDTH(in_info), GST_VIDEO_INFO_HEIGHT(in_info));
     });
+}
+
+void set_group_streams(RgbdgmmSegment* self, int streams)
+{
+    GST_OBJECT_LOCK(self);
+    self->state->settings.group_streams = static_cast<guint>(streams);
+    GST_OBJECT_UNLOCK(self);
 }
 
 GstFlowReturn transform_frame(GstVideoFilter* filter, GstVideoFrame* in, GstVideoFrame* out)
 {
     RgbdgmmSegment* self = self_of(filter);
+    GstFlowReturn ret = GST_FLOW_OK;
     const bool ok = guarded(element_of(self), [&] {
         SegmentState& st = *self->state;
-        if (!st.model) throw ElementError(ErrorKind::format, "rgbdgmmsegment: a frame before its caps");
         const Settings now = settings_now(self);
         check_live(now);
         const int width = GST_VIDEO_FRAME_WIDTH(in), height = GST_VIDEO_FRAME_HEIGHT(in);
         // The buffer as it is, rows padded or not: the view carries the stride.
         const cv::Mat colour(height, width, CV_8UC3, GST_VIDEO_FRAME_PLANE_DATA(in, 0),
                              static_cast<std::size_t>(GST_VIDEO_FRAME_PLANE_STRIDE(in, 0)));
-        const rgbdgmm::Result& r = st.model->apply(colour, cv::Mat(), now.params(), now.learning_rate);
-        rgbdgmm::write_binary_mask(r.fused_mask.data.data(), width, height,
-                                   static_cast<std::uint8_t*>(GST_VIDEO_FRAME_PLANE_DATA(out, 0)),
+        const std::uint8_t* mask = nullptr;
+        int streams = 1;
+        if (st.member && !st.model) {
+            const GroupResult r = st.member->submit(GroupFrame{colour, cv::Mat(), now}, st.group_mask);
+            if (r.outcome == GroupResult::flushing) {
+                ret = GST_FLOW_FLUSHING;
+                return;
+            }
+            if (r.outcome == GroupResult::masks) {
+                mask = st.group_mask.data();
+                streams = r.streams;
+            } else {
+                const std::string notice = st.member->take_notice();
+                if (!notice.empty()) post_warning(element_of(self), "rgbdgmmsegment: " + notice);
+                if (std::optional<rgbdgmm::State> s = st.member->take_state()) st.pending_state = std::move(s);
+                ensure_model(self, width, height);
+            }
+        }
+        if (!mask) {
+            if (!st.model) throw ElementError(ErrorKind::format, "rgbdgmmsegment: a frame before its caps");
+            mask = st.model->apply(colour, cv::Mat(), now.params(), now.learning_rate).fused_mask.data.data();
+        }
+        rgbdgmm::write_binary_mask(mask, width, height, static_cast<std::uint8_t*>(GST_VIDEO_FRAME_PLANE_DATA(out, 0)),
                                    GST_VIDEO_FRAME_PLANE_STRIDE(out, 0));
+        st.had_frame = true;
+        set_group_streams(self, streams);
     });
-    return ok ? GST_FLOW_OK : GST_FLOW_ERROR;
+    return ok ? ret : GST_FLOW_ERROR;
 }
 
-/// End of stream: the model goes to the state file before EOS goes on.
+/// At end of stream, leaving the group hands the stream's model back; it is
+/// kept as the element's next model too (frames after a seek run alone on it).
+std::optional<rgbdgmm::State> leave_group(SegmentState& st)
+{
+    if (!st.member) return std::nullopt;
+    st.member->leave();
+    std::optional<rgbdgmm::State> s = st.member->take_state();
+    if (s && !st.model) st.pending_state = s;
+    return s;
+}
+
+/// End of stream: the model goes to the state file before EOS goes on. A
+/// flush leaves the group first, so that a blocked frame returns.
 gboolean sink_event(GstBaseTransform* trans, GstEvent* event)
 {
     RgbdgmmSegment* self = self_of(trans);
+    if (GST_EVENT_TYPE(event) == GST_EVENT_FLUSH_START) {
+        // Only leave(): the streaming thread takes the model back at its next frame.
+        if (!guarded(element_of(self), [&] {
+                if (self->state->member) self->state->member->leave();
+            })) {
+            gst_event_unref(event);
+            return FALSE;
+        }
+    }
     if (GST_EVENT_TYPE(event) == GST_EVENT_EOS) {
         const bool saved = guarded(element_of(self), [&] {
             SegmentState& st = *self->state;
-            if (!st.running.state_file.empty() && st.model) save_state_file(st.model->state(), st.running.state_file);
+            std::optional<rgbdgmm::State> s = leave_group(st);
+            if (!s && st.model) s = st.model->state();
+            if (!st.running.state_file.empty() && st.had_frame && s) save_state_file(*s, st.running.state_file);
         });
         if (!saved) {
             gst_event_unref(event);
@@ -187,6 +281,19 @@ gboolean sink_event(GstBaseTransform* trans, GstEvent* event)
         }
     }
     return GST_BASE_TRANSFORM_CLASS(rgbdgmm_segment_parent_class)->sink_event(trans, event);
+}
+
+/// PAUSED -> READY leaves the group before the base class waits for the
+/// streaming thread, which a group's cycle may be holding.
+GstStateChangeReturn change_state(GstElement* element, GstStateChange transition)
+{
+    RgbdgmmSegment* self = self_of(element);
+    if (transition == GST_STATE_CHANGE_PAUSED_TO_READY &&
+        !guarded(element, [&] {
+            if (self->state->member) self->state->member->leave();
+        }))
+        return GST_STATE_CHANGE_FAILURE;
+    return GST_ELEMENT_CLASS(rgbdgmm_segment_parent_class)->change_state(element, transition);
 }
 
 }  // namespace
@@ -202,6 +309,7 @@ static void rgbdgmm_segment_class_init(RgbdgmmSegmentClass* klass)
     object_class->get_property = get_property;
     object_class->finalize = finalize;
     install_properties(object_class, false);
+    element_class->change_state = change_state;
 
     gst_element_class_set_static_metadata(
         element_class, "rgbdgmm colour segmentation", "Filter/Analyzer/Video",

@@ -26,6 +26,8 @@ std::string fusions_text()
     return s;
 }
 
+constexpr guint max_group_timeout_ms = 3600000;  // an hour: far beyond any frame interval
+
 std::string number_text(double v)
 {
     char buf[32];
@@ -91,6 +93,29 @@ void install_properties(GObjectClass* klass, bool rgbd)
                             "A trained model: loaded at start when the file exists, saved at end of stream "
                             "(rgbdgmm's state format, as the tool's --dump-state)",
                             nullptr, plain));
+    g_object_class_install_property(
+        klass, PROP_GROUP,
+        g_param_spec_string("group", "Group",
+                            "Elements of one group name (and kind) in this process run their frames as one batch, "
+                            "one engine pass per frame cycle, each stream's mask the same as alone; empty: no group",
+                            nullptr, plain));
+    g_object_class_install_property(
+        klass, PROP_GROUP_SIZE,
+        g_param_spec_uint("group-size", "Group size",
+                          "Members the group's first batch waits for (at most group-timeout); 0: the members in "
+                          "PAUSED or above when the first frame arrives",
+                          0, G_MAXUINT, 0, plain));
+    g_object_class_install_property(
+        klass, PROP_GROUP_TIMEOUT,
+        g_param_spec_uint("group-timeout", "Group timeout",
+                          "Milliseconds a member waits for the others' frames in one cycle (1 to 3600000); a member "
+                          "that sends none in time leaves the group and continues on its own model",
+                          0, G_MAXUINT, 1000, plain));
+    g_object_class_install_property(
+        klass, PROP_GROUP_STREAMS,
+        g_param_spec_uint("group-streams", "Group streams",
+                          "Streams the element's last frame ran with: the group's batch, or 1 alone or without a group",
+                          0, G_MAXUINT, 1, G_PARAM_READABLE));
     if (!rgbd) return;
     g_object_class_install_property(
         klass, PROP_FUSION,
@@ -122,6 +147,9 @@ void set_property(GObject* object, Settings& s, guint id, const GValue* value, G
     case PROP_STATE_FILE: s.state_file = text(); break;
     case PROP_FUSION: s.fusion = text(); break;
     case PROP_CALIBRATION: s.calibration = text(); break;
+    case PROP_GROUP: s.group = text(); break;
+    case PROP_GROUP_SIZE: s.group_size = g_value_get_uint(value); break;
+    case PROP_GROUP_TIMEOUT: s.group_timeout = g_value_get_uint(value); break;
     default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec); break;
     }
     GST_OBJECT_UNLOCK(object);
@@ -141,6 +169,10 @@ void get_property(GObject* object, const Settings& s, guint id, GValue* value, G
     case PROP_STATE_FILE: text(s.state_file); break;
     case PROP_FUSION: text(s.fusion); break;
     case PROP_CALIBRATION: text(s.calibration); break;
+    case PROP_GROUP: text(s.group); break;
+    case PROP_GROUP_SIZE: g_value_set_uint(value, s.group_size); break;
+    case PROP_GROUP_TIMEOUT: g_value_set_uint(value, s.group_timeout); break;
+    case PROP_GROUP_STREAMS: g_value_set_uint(value, s.group_streams); break;
     default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec); break;
     }
     GST_OBJECT_UNLOCK(object);
@@ -193,7 +225,27 @@ void check(const Settings& s, bool rgbd)
             throw ElementError(ErrorKind::settings,
                                "rgbdgmm: property fusion = '" + s.fusion + "'; expected one of " + fusions_text());
     }
+    if (s.group_timeout < 1 || s.group_timeout > max_group_timeout_ms)
+        throw ElementError(ErrorKind::settings, "rgbdgmm: property group-timeout = " + std::to_string(s.group_timeout) +
+                                                    "; expected 1 to " + std::to_string(max_group_timeout_ms) + " (ms)");
     check_live(s);
+}
+
+std::string live_difference(const Settings& s, const Settings& other)
+{
+    auto differs = [](const char* name, const std::string& mine, const std::string& theirs) {
+        return std::string("property ") + name + " = " + mine + "; the group's is " + theirs;
+    };
+    auto yes_no = [](bool b) { return std::string(b ? "true" : "false"); };
+    if (s.history != other.history)
+        return differs("history", std::to_string(s.history), std::to_string(other.history));
+    if (s.var_threshold != other.var_threshold)
+        return differs("var-threshold", number_text(s.var_threshold), number_text(other.var_threshold));
+    if (s.detect_shadows != other.detect_shadows)
+        return differs("detect-shadows", yes_no(s.detect_shadows), yes_no(other.detect_shadows));
+    if (s.learning_rate != other.learning_rate)
+        return differs("learning-rate", number_text(s.learning_rate), number_text(other.learning_rate));
+    return {};
 }
 
 std::optional<rgbdgmm::State> load_state_if_present(const std::string& path)

@@ -26,6 +26,10 @@ struct Settings {
     std::string state_file;
     std::string fusion;       ///< rgbdgmmrgbd only; set to the default rule by the constructor
     std::string calibration;  ///< rgbdgmmrgbd only; empty = depth already registered to colour
+    std::string group;        ///< empty: no group, the element's own model
+    guint group_size = 0;     ///< members the first batch waits for; 0 = those in PAUSED at the first frame
+    guint group_timeout = 1000;  ///< ms a member waits for the others in one frame cycle
+    guint group_streams = 1;  ///< read-only: the streams the last frame ran with (set by the element)
 
     Settings();
     /// The library's parameters: the defaults (the tool's, without --params)
@@ -43,6 +47,10 @@ enum PropertyId : guint {
     PROP_DETECT_SHADOWS,
     PROP_LEARNING_RATE,
     PROP_STATE_FILE,
+    PROP_GROUP,
+    PROP_GROUP_SIZE,
+    PROP_GROUP_TIMEOUT,
+    PROP_GROUP_STREAMS,  // read-only
     PROP_FUSION,       // rgbdgmmrgbd only
     PROP_CALIBRATION,  // rgbdgmmrgbd only
 };
@@ -90,7 +98,7 @@ bool guarded(GstElement* element, F&& f) noexcept
 
 /// Throws ElementError(settings) naming the first bad property value:
 /// backend not built in, mixtures not 3 or 5, a parameter out of range,
-/// (rgbd) an unknown fusion rule.
+/// group-timeout out of range, (rgbd) an unknown fusion rule.
 void check(const Settings& s, bool rgbd);
 /// Only the properties that may change while playing (history,
 /// var-threshold, detect-shadows, learning-rate).
@@ -104,6 +112,11 @@ void save_state_file(const rgbdgmm::State& s, const std::string& path);
 /// The calibration in `path` (read_calibration's YAML); nothing for an empty
 /// path. Unreadable or invalid, or depth not in millimetres: ElementError(read).
 std::optional<rgbdgmm::Calibration> load_calibration(const std::string& path);
+
+/// The first of the live properties (history, var-threshold, detect-shadows,
+/// learning-rate) where `s` differs from `other`, as "property NAME = A; the
+/// group's is B"; empty where they agree.
+std::string live_difference(const Settings& s, const Settings& other);
 
 /// "WxH".
 std::string size_text(int width, int height);

@@ -166,11 +166,11 @@ std::string depth_branch(const fs::path& seq, const std::string& extra = "")
 }
 
 /// Writes masks into `out` (created here: multifilesink makes no folders).
-std::string mask_sink(const fs::path& out, int first = 1)
+std::string mask_sink(const fs::path& out, int first = 1, const std::string& sink_props = "")
 {
     fs::create_directories(out);
     return "videoconvert ! video/x-raw,format=GRAY8 ! pngenc ! multifilesink location=" + q(out / "bin%06d.png") +
-           " index=" + std::to_string(first);
+           " index=" + std::to_string(first) + " " + sink_props;
 }
 
 /// The README's two pipelines.
@@ -242,7 +242,9 @@ struct BusLog {
     std::string errors, warnings;
 };
 
-BusLog run_in_process(const std::string& description, const std::function<void(GstElement*)>& prepare = {})
+/// `prepare` runs before PLAYING, `finished` after the end (before NULL).
+BusLog run_in_process(const std::string& description, const std::function<void(GstElement*)>& prepare = {},
+                      const std::function<void(GstElement*)>& finished = {})
 {
     gst_env();
     BusLog log;
@@ -285,6 +287,7 @@ BusLog run_in_process(const std::string& description, const std::function<void(G
         gst_message_unref(m);
         if (done) break;
     }
+    if (finished) finished(pipeline);
     gst_element_set_state(pipeline, GST_STATE_NULL);
     gst_object_unref(bus);
     gst_object_unref(pipeline);
@@ -522,4 +525,223 @@ TEST_CASE("gstreamer: the outputs have one mask per colour frame when depth has 
     REQUIRE(r.status == 0);
     CHECK(count_files(out) == 5);
     check_same_masks(tool_masks(sequence(), "scalar", "fused"), out, 1, 5);
+}
+
+namespace {
+
+/// Frames first..last of the sequence's colour (or, `depth`, depth) stream,
+/// as BGR (GRAY16_LE), their own source and streaming thread.
+std::string frames_of(int first, int last, bool depth = false)
+{
+    return "multifilesrc location=" + q(sequence() / (depth ? "depth" : "input") / (depth ? "d%06d.png" : "in%06d.png")) +
+           " index=" + std::to_string(first) + " stop-index=" + std::to_string(last) +
+           " caps=image/png,framerate=30/1 ! pngdec ! videoconvert ! video/x-raw,format=" +
+           (depth ? "GRAY16_LE" : "BGR");
+}
+
+/// A branch of the group tests: frames first..last, its masks in `out`, the element named `name`.
+struct Branch {
+    std::string name;
+    int first, last;
+    std::string props;  ///< the element's own, beside the group's
+};
+
+fs::path branch_out(const std::string& test, const Branch& b, bool grouped)
+{
+    return scratch() / (test + "_" + b.name + (grouped ? "_grouped" : "_alone"));
+}
+
+/// The branch's masks, written into a folder emptied first.
+std::string branch_sink(const std::string& test, const Branch& b, bool grouped)
+{
+    fs::remove_all(branch_out(test, b, grouped));
+    return mask_sink(branch_out(test, b, grouped));
+}
+
+std::string segment_branches(const std::string& test, const std::vector<Branch>& branches, const std::string& group)
+{
+    std::string d;
+    for (const Branch& b : branches)
+        d += frames_of(b.first, b.last) + " ! rgbdgmmsegment name=" + b.name + " " + b.props + " " + group + " ! " +
+             branch_sink(test, b, !group.empty()) + "  ";
+    return d;
+}
+
+guint group_streams(GstElement* pipeline, const std::string& name)
+{
+    GstElement* e = gst_bin_get_by_name(GST_BIN(pipeline), name.c_str());
+    REQUIRE(e);
+    guint n = 0;
+    g_object_get(e, "group-streams", &n, nullptr);
+    gst_object_unref(e);
+    return n;
+}
+
+/// Runs each branch without a group (the reference, one pipeline each) and
+/// all with `group`; every branch's masks equal; the grouped run's bus log.
+BusLog check_group_masks(const std::string& test, const std::vector<Branch>& branches, const std::string& group,
+                         const std::function<void(GstElement*)>& finished = {})
+{
+    for (const Branch& b : branches) {
+        const BusLog alone = run_in_process(segment_branches(test, {b}, ""));
+        INFO(alone.errors);
+        REQUIRE(alone.eos);
+    }
+    const BusLog grouped = run_in_process(segment_branches(test, branches, group), {}, finished);
+    INFO(grouped.errors);
+    REQUIRE(grouped.eos);
+    for (const Branch& b : branches) {
+        CAPTURE(b.name);
+        check_same_masks(branch_out(test, b, false), branch_out(test, b, true), 1, b.last - b.first + 1);
+    }
+    return grouped;
+}
+
+}  // namespace
+
+TEST_CASE("gstreamer: grouped rgbdgmmsegment elements run as one batch, each stream's masks those of an element alone")
+{
+    // Three sources (different frames of the sequence), each its own streaming thread.
+    for (const std::string& backend : backends()) {
+        CAPTURE(backend);
+        const std::string on = "backend=" + backend;
+        const std::vector<Branch> branches = {{"a", 1, 12, on}, {"b", 3, 14, on}, {"c", 5, 16, on}};
+        std::vector<guint> streams;
+        const BusLog log = check_group_masks("group3_" + backend, branches, "group=g group-size=3",
+                                             [&](GstElement* pipeline) {
+                                                 for (const Branch& b : branches)
+                                                     streams.push_back(group_streams(pipeline, b.name));
+                                             });
+        CHECK(log.warnings.empty());
+        CHECK(streams == std::vector<guint>{3, 3, 3});
+        // The branches see different frames: equal masks would not tell one stream's mask from another's.
+        CHECK(masks_differ(branch_out("group3_" + backend, branches[0], true),
+                           branch_out("group3_" + backend, branches[1], true)));
+    }
+
+    // Without a group, or with one member of its own, the element runs one stream.
+    const BusLog one = run_in_process(frames_of(1, 4) + " ! rgbdgmmsegment name=x group=solo ! fakesink", {},
+                                      [&](GstElement* pipeline) { CHECK(group_streams(pipeline, "x") == 1); });
+    CHECK(one.eos);
+}
+
+TEST_CASE("gstreamer: a grouped branch that ends first leaves the group; every stream's masks and state file equal")
+{
+    std::vector<Branch> branches = {{"a", 1, 16, ""}, {"b", 2, 11, ""}, {"c", 3, 9, ""}};
+    auto with_state = [&](bool grouped) {
+        std::vector<Branch> out = branches;
+        for (Branch& b : out) {
+            const fs::path state = scratch() / ("ends_" + b.name + (grouped ? "_grouped" : "_alone") + ".state");
+            fs::remove(state);
+            b.props = "state-file=" + q(state);
+        }
+        return out;
+    };
+    // The reference and the grouped run each with state files of their own.
+    const std::vector<Branch> alone = with_state(false), grouped = with_state(true);
+    const BusLog ref = run_in_process(segment_branches("ends", alone, ""));
+    INFO(ref.errors);
+    REQUIRE(ref.eos);
+    std::vector<guint> streams;
+    const BusLog log = run_in_process(segment_branches("ends", grouped, "group=e group-size=3"), {},
+                                      [&](GstElement* pipeline) {
+                                          for (const Branch& b : grouped) streams.push_back(group_streams(pipeline, b.name));
+                                      });
+    INFO(log.errors);
+    REQUIRE(log.eos);
+    CHECK(log.warnings.empty());
+    for (const Branch& b : branches) {
+        CAPTURE(b.name);
+        check_same_masks(branch_out("ends", b, false), branch_out("ends", b, true), 1, b.last - b.first + 1);
+        const std::string a = read_text(scratch() / ("ends_" + b.name + "_alone.state"));
+        const std::string g = read_text(scratch() / ("ends_" + b.name + "_grouped.state"));
+        CHECK(!a.empty());
+        CHECK(a == g);
+    }
+    // The long branch ran its last frames alone in the batch; the others left with 3 and 2 streams.
+    CHECK(streams == std::vector<guint>{1, 2, 3});
+}
+
+TEST_CASE("gstreamer: a grouped member that stalls or whose properties differ runs alone with a warning, masks equal")
+{
+    // Two branches of one tee without queues: one streaming thread, so the
+    // first branch waits for the second's frame until group-timeout, runs
+    // without it, and the second continues on its own model.
+    const fs::path out_a = scratch() / "stall_a", out_b = scratch() / "stall_b";
+    fs::remove_all(out_a);
+    fs::remove_all(out_b);
+    // Without queues both sinks must not wait for preroll (async=false), or the tee would stall before any group.
+    const BusLog stall = run_in_process(
+        colour_branch(sequence()) + " ! tee name=t  t. ! rgbdgmmsegment group=stall group-timeout=100 ! " +
+        mask_sink(out_a, 1, "async=false") + "  t. ! rgbdgmmsegment group=stall group-timeout=100 ! " +
+        mask_sink(out_b, 1, "async=false"));
+    INFO(stall.errors);
+    REQUIRE(stall.eos);
+    CHECK(stall.warnings.find("left group 'stall': no frame within 100 ms; continues on its own model") !=
+          std::string::npos);
+    check_same_masks(tool_masks(sequence(), "scalar", "rgb"), out_a);
+    check_same_masks(tool_masks(sequence(), "scalar", "rgb"), out_b);
+
+    // One of three with another history: the two that agree keep the batch.
+    const std::vector<Branch> branches = {{"a", 1, 12, ""}, {"b", 3, 14, "history=50"}, {"c", 5, 16, ""}};
+    std::vector<guint> streams;
+    const BusLog differ = check_group_masks("differ", branches, "group=d group-size=3", [&](GstElement* pipeline) {
+        for (const Branch& b : branches) streams.push_back(group_streams(pipeline, b.name));
+    });
+    CHECK(differ.warnings.find("left group 'd': property history = 50; the group's is 500; continues on its own model") !=
+          std::string::npos);
+    CHECK(streams == std::vector<guint>{2, 1, 2});
+}
+
+TEST_CASE("gstreamer: group members whose fixed settings differ, or a calibration with a group, are errors")
+{
+    const std::string a = frames_of(1, 4), b = frames_of(2, 5);
+    check_refused(a + " ! rgbdgmmsegment group=m ! fakesink  " + b + " ! rgbdgmmsegment group=m mixtures=3 ! fakesink",
+                  "differs from the group's");
+    const BusLog mixtures = run_in_process(a + " ! rgbdgmmsegment group=m ! fakesink  " + b +
+                                           " ! rgbdgmmsegment group=m mixtures=3 ! fakesink");
+    INFO(mixtures.errors);
+    CHECK((mixtures.errors.find("property mixtures = 3 differs from the group's 5") != std::string::npos ||
+           mixtures.errors.find("property mixtures = 5 differs from the group's 3") != std::string::npos));
+    check_refused(a + " ! rgbdgmmsegment group=m backend=scalar ! fakesink  " + b +
+                      " ! rgbdgmmsegment group=m group-size=2 ! fakesink",
+                  "property group-size = ");
+    // One group name for both element types.
+    check_refused(a + " ! rgbdgmmsegment group=k ! fakesink  rgbdgmmrgbd name=m group=k ! fakesink  " + b +
+                      " ! m.colour  " + frames_of(2, 5, true) + " ! m.depth",
+                  "needs a group name of its own");
+    check_refused(a + " ! rgbdgmmsegment group=t group-timeout=0 ! fakesink", "group-timeout = 0; expected 1 to");
+    const fs::path calib = write_unregistered_sequence("seq_group_calibration") / "calibration.yml";
+    check_refused("rgbdgmmrgbd name=m group=c calibration=" + q(calib) + " ! fakesink  " + a + " ! m.colour  " +
+                      frames_of(1, 4, true) + " ! m.depth",
+                  "with group 'c': a group's batch takes depth on the colour grid");
+}
+
+TEST_CASE("gstreamer: grouped rgbdgmmrgbd elements run as one batch, each stream's fused masks those of an element alone")
+{
+    const std::vector<Branch> branches = {{"a", 1, 12, ""}, {"b", 3, 14, ""}, {"c", 5, 16, ""}};
+    auto pipeline = [&](const std::string& group) {
+        std::string d;
+        for (const Branch& b : branches) {
+            d += "rgbdgmmrgbd name=" + b.name + " " + group + " ! " +
+                 branch_sink("rgbdgroup", b, !group.empty()) + "  " + frames_of(b.first, b.last) + " ! " +
+                 b.name + ".colour  " + frames_of(b.first, b.last, true) + " ! " + b.name + ".depth  ";
+        }
+        return d;
+    };
+    const BusLog alone = run_in_process(pipeline(""));
+    INFO(alone.errors);
+    REQUIRE(alone.eos);
+    std::vector<guint> streams;
+    const BusLog grouped = run_in_process(pipeline("group=r group-size=3"), {}, [&](GstElement* p) {
+        for (const Branch& b : branches) streams.push_back(group_streams(p, b.name));
+    });
+    INFO(grouped.errors);
+    REQUIRE(grouped.eos);
+    CHECK(grouped.warnings.empty());
+    CHECK(streams == std::vector<guint>{3, 3, 3});
+    for (const Branch& b : branches) {
+        CAPTURE(b.name);
+        check_same_masks(branch_out("rgbdgroup", b, false), branch_out("rgbdgroup", b, true), 1, b.last - b.first + 1);
+    }
 }
