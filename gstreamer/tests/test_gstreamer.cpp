@@ -551,11 +551,12 @@ fs::path branch_out(const std::string& test, const Branch& b, bool grouped)
     return scratch() / (test + "_" + b.name + (grouped ? "_grouped" : "_alone"));
 }
 
-/// The branch's masks, written into a folder emptied first.
+/// The branch's masks, written into a folder emptied first. Not synchronised
+/// and without preroll: only the group's cycle couples the branches' threads.
 std::string branch_sink(const std::string& test, const Branch& b, bool grouped)
 {
     fs::remove_all(branch_out(test, b, grouped));
-    return mask_sink(branch_out(test, b, grouped));
+    return mask_sink(branch_out(test, b, grouped), 1, "sync=false async=false");
 }
 
 std::string segment_branches(const std::string& test, const std::vector<Branch>& branches, const std::string& group)
@@ -580,14 +581,15 @@ guint group_streams(GstElement* pipeline, const std::string& name)
 /// Runs each branch without a group (the reference, one pipeline each) and
 /// all with `group`; every branch's masks equal; the grouped run's bus log.
 BusLog check_group_masks(const std::string& test, const std::vector<Branch>& branches, const std::string& group,
-                         const std::function<void(GstElement*)>& finished = {})
+                         const std::function<void(GstElement*)>& finished = {},
+                         const std::function<void(GstElement*)>& prepare = {})
 {
     for (const Branch& b : branches) {
         const BusLog alone = run_in_process(segment_branches(test, {b}, ""));
         INFO(alone.errors);
         REQUIRE(alone.eos);
     }
-    const BusLog grouped = run_in_process(segment_branches(test, branches, group), {}, finished);
+    const BusLog grouped = run_in_process(segment_branches(test, branches, group), prepare, finished);
     INFO(grouped.errors);
     REQUIRE(grouped.eos);
     for (const Branch& b : branches) {
@@ -681,6 +683,36 @@ TEST_CASE("gstreamer: a grouped member that stalls or whose properties differ ru
           std::string::npos);
     check_same_masks(tool_masks(sequence(), "scalar", "rgb"), out_a);
     check_same_masks(tool_masks(sequence(), "scalar", "rgb"), out_b);
+
+    // A branch that stalls mid-stream (its 6th frame held 400 ms before the
+    // element): it leaves with its stream's model of 5 frames and continues on it.
+    const std::vector<Branch> slow = {{"a", 1, 12, ""}, {"b", 3, 14, ""}, {"c", 5, 16, ""}};
+    std::vector<guint> slow_streams;
+    const BusLog late = check_group_masks(
+        "slow", slow, "group=slow group-size=3 group-timeout=100",
+        [&](GstElement* pipeline) {
+            for (const Branch& b : slow) slow_streams.push_back(group_streams(pipeline, b.name));
+        },
+        [](GstElement* pipeline) {
+            GstElement* b = gst_bin_get_by_name(GST_BIN(pipeline), "b");
+            REQUIRE(b);
+            GstPad* pad = gst_element_get_static_pad(b, "sink");
+            REQUIRE(pad);
+            static int buffers = 0;
+            buffers = 0;
+            gst_pad_add_probe(
+                pad, GST_PAD_PROBE_TYPE_BUFFER,
+                [](GstPad*, GstPadProbeInfo*, gpointer) {
+                    if (++buffers == 6) g_usleep(400 * 1000);
+                    return GST_PAD_PROBE_OK;
+                },
+                nullptr, nullptr);
+            gst_object_unref(pad);
+            gst_object_unref(b);
+        });
+    CHECK(late.warnings.find("left group 'slow': no frame within 100 ms; continues on its own model") !=
+          std::string::npos);
+    CHECK(slow_streams == std::vector<guint>{2, 1, 2});
 
     // One of three with another history: the two that agree keep the batch.
     const std::vector<Branch> branches = {{"a", 1, 12, ""}, {"b", 3, 14, "history=50"}, {"c", 5, 16, ""}};
