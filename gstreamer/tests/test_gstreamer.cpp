@@ -25,6 +25,7 @@
 #include <fstream>
 #include <functional>
 #include <sstream>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -776,4 +777,68 @@ TEST_CASE("gstreamer: grouped rgbdgmmrgbd elements run as one batch, each stream
         CAPTURE(b.name);
         check_same_masks(branch_out("rgbdgroup", b, false), branch_out("rgbdgroup", b, true), 1, b.last - b.first + 1);
     }
+}
+
+TEST_CASE("gstreamer: a member that joins after the group's first frame, or whose state file's clock differs, runs alone")
+{
+    // A state file of 8 frames, and a copy for each run (each run writes its own at end of stream).
+    const fs::path trained = scratch() / "clock8.state";
+    fs::remove(trained);
+    const BusLog train = run_in_process(frames_of(1, 8) + " ! rgbdgmmsegment state-file=" + q(trained) + " ! fakesink");
+    REQUIRE(train.eos);
+    auto branches = [&](const std::string& run) {
+        const fs::path copy = scratch() / ("clock8_" + run + ".state");
+        fs::copy_file(trained, copy, fs::copy_options::overwrite_existing);
+        return std::vector<Branch>{{"a", 9, 16, "state-file=" + q(copy)}, {"b", 1, 8, ""}};
+    };
+    const BusLog ref = run_in_process(segment_branches("clock", branches("alone"), ""));
+    REQUIRE(ref.eos);
+    const std::vector<Branch> grouped = branches("grouped");
+    std::vector<guint> streams;
+    const BusLog log = run_in_process(segment_branches("clock", grouped, "group=clock group-size=2"), {},
+                                      [&](GstElement* pipeline) {
+                                          for (const Branch& b : grouped) streams.push_back(group_streams(pipeline, b.name));
+                                      });
+    INFO(log.errors);
+    REQUIRE(log.eos);
+    // Whichever sends the first frame sets the group's clock; the other runs alone.
+    INFO(log.warnings);
+    CHECK((log.warnings.find("its state-file model has seen 8 frames, the group's 0") != std::string::npos ||
+           log.warnings.find("its state-file model has seen 0 frames, the group's 8") != std::string::npos));
+    CHECK(streams == std::vector<guint>{1, 1});
+    for (const Branch& b : grouped) {
+        CAPTURE(b.name);
+        check_same_masks(branch_out("clock", b, false), branch_out("clock", b, true), 1, 8);
+    }
+
+    // A second pipeline joins the group while the first one's frames run (each frame held 40 ms).
+    const Branch first{"a", 1, 16, ""}, second{"b", 3, 14, ""};
+    for (const Branch& b : {first, second}) REQUIRE(run_in_process(segment_branches("join", {b}, "")).eos);
+    BusLog first_log;
+    std::thread running([&] {
+        first_log = run_in_process(segment_branches("join", {first}, "group=join"), [](GstElement* pipeline) {
+            GstElement* a = gst_bin_get_by_name(GST_BIN(pipeline), "a");
+            GstPad* pad = a ? gst_element_get_static_pad(a, "sink") : nullptr;
+            if (pad)
+                gst_pad_add_probe(
+                    pad, GST_PAD_PROBE_TYPE_BUFFER,
+                    [](GstPad*, GstPadProbeInfo*, gpointer) {
+                        g_usleep(40 * 1000);
+                        return GST_PAD_PROBE_OK;
+                    },
+                    nullptr, nullptr);
+            if (pad) gst_object_unref(pad);
+            if (a) gst_object_unref(a);
+        });
+    });
+    g_usleep(300 * 1000);
+    const BusLog second_log = run_in_process(segment_branches("join", {second}, "group=join"));
+    running.join();
+    INFO(first_log.errors, second_log.errors);
+    REQUIRE(first_log.eos);
+    REQUIRE(second_log.eos);
+    CHECK(second_log.warnings.find("runs alone, not in group 'join': it joined after the group's first frame") !=
+          std::string::npos);
+    check_same_masks(branch_out("join", first, false), branch_out("join", first, true), 1, 16);
+    check_same_masks(branch_out("join", second, false), branch_out("join", second, true), 1, 12);
 }
