@@ -53,6 +53,8 @@ struct Group {
     std::string failed;  ///< a rebuild failed: every later submit is an error
 
     std::string quoted() const { return "group '" + name + "'"; }
+    /// "rgbdgmmsegment: group 'g': what", as the elements' own errors read.
+    std::string message(const std::string& what) const { return element_type + ": " + quoted() + ": " + what; }
 
     bool all_submitted() const
     {
@@ -108,7 +110,7 @@ struct Group {
     /// No batch from here on: members waiting in the cycle get the error.
     void fail(const std::string& what)
     {
-        failed = quoted() + ": " + what;
+        failed = message(what);
         for (MemberRecord* r : cohort) {
             if (!r->frame) continue;
             r->frame = nullptr;
@@ -170,9 +172,8 @@ struct Group {
         const MemberRecord* rule = nullptr;
         std::size_t best = 0;
         for (const MemberRecord* r : cohort) {
-            const std::size_t same = static_cast<std::size_t>(std::count_if(cohort.begin(), cohort.end(), [&](const MemberRecord* o) {
-                return live_difference(o->frame->live, r->frame->live).empty();
-            }));
+            std::size_t same = 0;
+            for (const MemberRecord* o : cohort) same += live_difference(o->frame->live, r->frame->live).empty();
             if (same > best || (same == best && r->order < rule->order)) {
                 best = same;
                 rule = r;
@@ -210,7 +211,7 @@ struct Group {
                 }
             } catch (const std::exception& e) {
                 // The batch checks every view before it learns: the models are untouched.
-                for (MemberRecord* r : cohort) r->error = quoted() + ": " + e.what();
+                for (MemberRecord* r : cohort) r->error = message(e.what());
             }
             for (MemberRecord* r : cohort) {
                 r->frame = nullptr;
@@ -319,9 +320,9 @@ GroupResult GroupMember::submit(const GroupFrame& frame, std::vector<std::uint8_
     if (w != g.width || h != g.height) {
         g.remove_from_cohort({&r});
         g.changed.notify_all();
-        throw ElementError(ErrorKind::format, "frames of " + size_text(w, h) + " in " + g.quoted() + ", whose frames are " +
-                                                  size_text(g.width, g.height) +
-                                                  " (a group's members have one frame size)");
+        throw ElementError(ErrorKind::format, g.message("frames of " + size_text(w, h) + "; the group's are " +
+                                                        size_text(g.width, g.height) +
+                                                        " (a group's members have one frame size)"));
     }
     r.frame = &frame;
     r.mask = &mask;

@@ -744,6 +744,15 @@ TEST_CASE("gstreamer: group members whose fixed settings differ, or a calibratio
                       " ! m.colour  " + frames_of(2, 5, true) + " ! m.depth",
                   "needs a group name of its own");
     check_refused(a + " ! rgbdgmmsegment group=t group-timeout=0 ! fakesink", "group-timeout = 0; expected 1 to");
+    auto sized = [](int w, int h) {
+        return "videotestsrc num-buffers=5 pattern=ball ! video/x-raw,format=BGR,width=" + std::to_string(w) +
+               ",height=" + std::to_string(h) + ",framerate=30/1 ! rgbdgmmsegment group=z group-size=2 ! fakesink  ";
+    };
+    const BusLog sizes = run_in_process(sized(64, 48) + sized(40, 30));
+    INFO(sizes.errors);
+    CHECK(!sizes.eos);
+    CHECK((sizes.errors.find("group 'z': frames of 40x30; the group's are 64x48") != std::string::npos ||
+           sizes.errors.find("group 'z': frames of 64x48; the group's are 40x30") != std::string::npos));
     const fs::path calib = write_unregistered_sequence("seq_group_calibration") / "calibration.yml";
     check_refused("rgbdgmmrgbd name=m group=c calibration=" + q(calib) + " ! fakesink  " + a + " ! m.colour  " +
                       frames_of(1, 4, true) + " ! m.depth",
