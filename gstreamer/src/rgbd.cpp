@@ -1,7 +1,8 @@
 // rgbdgmmrgbd: colour (BGR) and depth (GRAY16_LE, mm) frames matched by
 // running time, one fused 0/255 mask per colour frame (GstAggregator). The
 // model is Segmenter<Policy<Mixtures<M>, ColourBgr8, Depth16, Rule>, Backend>
-// behind detail::AnyModel; this translation unit instantiates those only.
+// behind detail::AnyModel, or with a group a stream of StreamBatch<P, Backend>
+// of the same policies (group.hpp); this translation unit instantiates those only.
 //
 // Matching (see gstreamer/README.md): a depth frame matches the colour frame
 // whose running time is within half a colour frame's duration of its own
@@ -117,7 +118,7 @@ struct RgbdState {
     std::optional<rgbdgmm::Calibration> calibration;
     std::optional<rgbdgmm::State> pending_state;
     std::unique_ptr<AnyModel> model;  ///< the element's own model: without a group, or alone
-    std::unique_ptr<GroupMember> member;  ///< with a group
+    std::unique_ptr<GroupMember> member;  ///< with a group (its methods take the group's lock: any thread)
     std::vector<std::uint8_t> group_mask;  ///< the group's mask of this element's last frame
     bool had_frame = false;  ///< the state file is saved only for a stream that ran
     std::optional<GstVideoInfo> colour_info, depth_info, out_info;

@@ -1,7 +1,8 @@
 // rgbdgmmsegment: BGR video in, the colour mixture's 0/255 mask out
 // (GstVideoFilter). The model is the library's Segmenter<Policy<Mixtures<M>,
-// ColourBgr8, NoDepth>, Backend> behind detail::AnyModel; this translation
-// unit instantiates those policies only.
+// ColourBgr8, NoDepth>, Backend> behind detail::AnyModel, or with a group a
+// stream of StreamBatch<P, Backend> of the same policies (group.hpp); this
+// translation unit instantiates those policies only.
 #include "elements.hpp"
 #include "group.hpp"
 #include "settings.hpp"
@@ -57,7 +58,7 @@ struct SegmentState {
     Settings running;  ///< the properties fixed at start()
     std::optional<rgbdgmm::State> pending_state;  ///< the state file's model, for the first frame size
     std::unique_ptr<AnyModel> model;  ///< the element's own model: without a group, or alone
-    std::unique_ptr<GroupMember> member;  ///< with a group
+    std::unique_ptr<GroupMember> member;  ///< with a group (its methods take the group's lock: any thread)
     std::vector<std::uint8_t> group_mask;  ///< the group's mask of this element's last frame
     bool had_frame = false;  ///< the state file is saved only for a stream that ran
 };
