@@ -77,6 +77,8 @@ rgbdgmm_add_test(comparator test_comparator.cpp)
 if(TARGET rgbdgmm::opencl)
     # The pipelined OpenCL model against the scalar one after every frame.
     rgbdgmm_add_test(pipeline_state test_pipeline_state.cpp LIBS rgbdgmm::opencl)
+    # Engines started on several threads as the process's first OpenCL calls.
+    rgbdgmm_add_test(opencl_threads test_opencl_threads.cpp LIBS rgbdgmm::opencl)
 endif()
 
 # A translation unit built with fast-math must stop with config.hpp's #error.

@@ -120,17 +120,8 @@ public:
     void set_state(int s, const State& one)
     {
         const int index = stream_index(s);
-        if (!single_shape().same_shape(one))
-            throw std::invalid_argument("rgbdgmm: StreamBatch::set_state: the state's shape (modes, channels, sizes) does "
-                                        "not match one stream of this batch");
-        if (one.frames_seen != seg_.frames_seen())
-            throw std::invalid_argument("rgbdgmm: StreamBatch::set_state: the state has seen " +
-                                        std::to_string(one.frames_seen) + " frames, the batch's streams " +
-                                        std::to_string(seg_.frames_seen()) + " (the streams advance together)");
         State all = seg_.state();
-        if (!one.policy.empty() && one.policy != all.policy)
-            throw std::invalid_argument("rgbdgmm: StreamBatch::set_state: the state belongs to policy " +
-                                        one.policy.describe() + "; this batch's is " + all.policy.describe());
+        check_stream_state(one, all, seg_.frames_seen(), "the batch's streams", "set_state: the state");
         copy_stream(one, all, index, true);
         seg_.set_state(all);  // checks the values, as Segmenter::set_state does
     }
@@ -143,25 +134,12 @@ public:
         if (states.size() != static_cast<std::size_t>(streams_))
             throw std::invalid_argument("rgbdgmm: StreamBatch::set_states: " + std::to_string(states.size()) +
                                         " states; expected one per stream, " + std::to_string(streams_));
-        const State shape = single_shape();
         State all = seg_.state();
         for (int s = 0; s < streams_; ++s) {
-            const State& one = states[static_cast<std::size_t>(s)];
-            const std::string stream = "stream " + std::to_string(s);
-            if (!shape.same_shape(one))
-                throw std::invalid_argument("rgbdgmm: StreamBatch::set_states: " + stream +
-                                            ": the state's shape (modes, channels, sizes) does not match one stream of "
-                                            "this batch");
-            if (one.frames_seen != states.front().frames_seen)
-                throw std::invalid_argument("rgbdgmm: StreamBatch::set_states: " + stream + " has seen " +
-                                            std::to_string(one.frames_seen) + " frames, stream 0 " +
-                                            std::to_string(states.front().frames_seen) +
-                                            " (the streams advance together)");
-            if (!one.policy.empty() && one.policy != all.policy)
-                throw std::invalid_argument("rgbdgmm: StreamBatch::set_states: " + stream +
-                                            ": the state belongs to policy " + one.policy.describe() +
-                                            "; this batch's is " + all.policy.describe());
-            copy_stream(one, all, s, true);
+            const std::string what = "set_states: stream " + std::to_string(s);
+            check_stream_state(states[static_cast<std::size_t>(s)], all, states.front().frames_seen, "stream 0",
+                               what.c_str());
+            copy_stream(states[static_cast<std::size_t>(s)], all, s, true);
         }
         all.frames_seen = states.front().frames_seen;
         seg_.set_state(all);
@@ -220,6 +198,23 @@ private:
         return s;
     }
     State single_shape() const { return State::for_policy<P>(width_, height_, width_, height_); }
+    /// Throws std::invalid_argument where `one` cannot be a stream of this
+    /// batch: another shape or policy than `all`'s streams, or another
+    /// number of frames seen than `frames` (those of `others`).
+    void check_stream_state(const State& one, const State& all, std::uint64_t frames, const char* others,
+                            const char* what) const
+    {
+        const std::string head = std::string("rgbdgmm: StreamBatch::") + what;
+        if (!single_shape().same_shape(one))
+            throw std::invalid_argument(head + ": the state's shape (modes, channels, sizes) does not match one stream "
+                                               "of this batch");
+        if (one.frames_seen != frames)
+            throw std::invalid_argument(head + " has seen " + std::to_string(one.frames_seen) + " frames, " + others +
+                                        " " + std::to_string(frames) + " (the streams advance together)");
+        if (!one.policy.empty() && one.policy != all.policy)
+            throw std::invalid_argument(head + ": the state belongs to policy " + one.policy.describe() +
+                                        "; this batch's is " + all.policy.describe());
+    }
 
     /// Copies stream s's part of every plane between a stacked state and a
     /// single stream's (to_stacked: one -> all). Each plane of the stacked

@@ -7,6 +7,7 @@
 #include <cctype>
 #include <cstddef>
 #include <cstdlib>
+#include <mutex>
 #include <ostream>
 #include <stdexcept>
 #include <string>
@@ -69,9 +70,15 @@ struct DeviceInfo {
     cl_platform_id platform_id = nullptr;
 };
 
-/// Every device of every platform, in platform order.
+/// Every device of every platform, in platform order. One thread at a
+/// time: the ICD loader (ocl-icd) loads the platforms on the first call of
+/// clGetPlatformIDs and, entered by two threads at once, may report none to
+/// one of them or crash (two engines started together, e.g. by two
+/// GStreamer elements).
 inline std::vector<DeviceInfo> list_devices()
 {
+    static std::mutex discovery;
+    std::lock_guard<std::mutex> lock(discovery);
     std::vector<DeviceInfo> out;
     cl_uint np = 0;
     const cl_int st = clGetPlatformIDs(0, nullptr, &np);
