@@ -57,16 +57,17 @@ struct CandidateOf : Candidate {
     Seg<P, Backend> seg;
 };
 
-/// Runs `frames` frames through the scalar reference and every candidate;
-/// returns false at the first difference (reported with FAIL_CHECK).
-template <class P>
+/// Runs `frames` frames through the scalar reference and every candidate
+/// (each configuration of Cases, by default every backend's); returns false
+/// at the first difference (reported with FAIL_CHECK).
+template <class P, class Cases = CheckedConfigurations>
 bool cross_check(const Calibration& c, RegistrationOrder order, bool fill, int frames, const char* what)
 {
     RegistrationOptions ro;
     ro.fill_cracks = fill;
     Seg<P, Reference> ref(c, Params{}, order, ro);
     std::vector<std::unique_ptr<Candidate>> got;
-    for_each_case<CheckedConfigurations>([&](auto tag) {
+    for_each_case<Cases>([&](auto tag) {
         using Case = typename decltype(tag)::type;
         got.push_back(std::make_unique<CandidateOf<P, typename Case::backend>>(Case::name(), c, order, ro, Case::options()));
     });
@@ -101,11 +102,11 @@ bool cross_check(const Calibration& c, RegistrationOrder order, bool fill, int f
     return true;
 }
 
-template <class P>
+template <class P, class Cases = CheckedConfigurations>
 void both_orders_both_fills(const Calibration& c, int frames, const char* what)
 {
     for (RegistrationOrder order : {RegistrationOrder::foreground, RegistrationOrder::raw_depth})
-        for (bool fill : {true, false}) CHECK(cross_check<P>(c, order, fill, frames, what));
+        for (bool fill : {true, false}) CHECK(cross_check<P, Cases>(c, order, fill, frames, what));
 }
 
 using Fused16 = Policy<Mixtures<3>, ColourBgr8, Depth16>;
@@ -140,6 +141,41 @@ TEST_CASE("registration, Kinect v1 default 640x480: every backend equals the sca
     both_orders_both_fills<Fused16>(kinect_v1_calibration(), sanitizing ? 4 : 60, "kinect");
     MESSAGE("Kinect v1: " << seconds_since(t0) << " s");
 }
+
+#ifdef RGBDGMM_HAVE_BACKEND_OPENCL
+namespace {
+
+/// The OpenCL backend with the nearest-sample passes run one way.
+template <OpenCLBackend::NearestSample How>
+struct OpenCLNearest : BackendCase<OpenCLBackend> {
+    static OpenCLBackend::Options options()
+    {
+        OpenCLBackend::Options o{};
+        o.nearest_sample = How;
+        return o;
+    }
+    static std::string name()
+    {
+        return How == OpenCLBackend::NearestSample::atomic ? "opencl(atomic nearest)" : "opencl(banded nearest)";
+    }
+};
+using BothNearestPasses = std::tuple<OpenCLNearest<OpenCLBackend::NearestSample::atomic>,
+                                     OpenCLNearest<OpenCLBackend::NearestSample::banded>>;
+
+}  // namespace
+
+// The other checks run the device's choice (banded on a CPU device such as
+// PoCL, atomic on a GPU): here both, whatever the device.
+TEST_CASE("registration on OpenCL, atomic and banded nearest-sample passes: each equals the scalar reference")
+{
+    both_orders_both_fills<Fused16, BothNearestPasses>(odd_calibration(), 80, "odd");
+    both_orders_both_fills<Fused16, BothNearestPasses>(kinect_v1_calibration(), sanitizing ? 4 : 30, "kinect");
+    const opencl::DeviceInfo device = opencl::choose_device(-1, -1);
+    OpenCLBackend::Engine<Fused16> chosen(8, 6, 8, 6);
+    CHECK(chosen.nearest_sample() ==
+          (device.gpu ? OpenCLBackend::NearestSample::atomic : OpenCLBackend::NearestSample::banded));
+}
+#endif
 
 TEST_CASE("registration: a backend refuses an identity registration it was never meant to get")
 {

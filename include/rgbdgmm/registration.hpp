@@ -192,8 +192,6 @@ public:
 private:
     bool sized_for(const Registration& reg) const;
     void check_rows(const Registration& reg, int y0, int y1, bool colour_grid, const char* pass) const;
-    template <bool with_winner>
-    void nearest_band(int depth_width, int y0, rgbdgmm_u32 lo, rgbdgmm_u32 span);
     /// zkey and winner have one spare slot per colour row past the image: the
     /// band starting at row y0 sends the samples it does not own there, so
     /// no two bands write one slot; a cache line apart, so that bands on
@@ -478,50 +476,9 @@ inline void RegistrationPasses::project_rows(const Registration& reg, const floa
     const int w = reg.depth_width();
     project_range(reg.params(), y0 * w, y1 * w, reg.dir_x().data(), reg.dir_y().data(), reg.dir_z().data(), depth_mm,
                   target_.data(), zbits_.data());
-    // Plain unsigned minima and maxima, which vectorise: RGBDGMM_REG_NONE
-    // never lowers first, and NONE + 1 wraps to 0, which never raises end.
-    for (int y = y0; y < y1; ++y) {
-        const rgbdgmm_u32* t = target_.data() + static_cast<std::ptrdiff_t>(y) * w;
-        rgbdgmm_u32 first = RGBDGMM_REG_NONE;
-        rgbdgmm_u32 end = 0;
-        for (int x = 0; x < w; ++x) {
-            first = std::min(first, t[x]);
-            end = std::max(end, t[x] + 1u);
-        }
-        row_first_[static_cast<std::size_t>(y)] = first;
-        row_end_[static_cast<std::size_t>(y)] = end;
-    }
-}
-
-// The colour pixels [lo, lo + span) of the band that starts at colour row y0.
-// Samples landing elsewhere (another band, or nowhere: RGBDGMM_REG_NONE wraps
-// to >= span) go to the band's spare slot past the image instead of behind a
-// branch: holes and occlusions are irregular, and mispredictions would
-// dominate the loop.
-template <bool with_winner>
-inline void RegistrationPasses::nearest_band(int depth_width, int y0, rgbdgmm_u32 lo, rgbdgmm_u32 span)
-{
-    const rgbdgmm_u32* tg = target_.data();
-    const rgbdgmm_u32* zb = zbits_.data();
-    rgbdgmm_u32* zk = zkey_.data() + lo;
-    rgbdgmm_u32* wn = winner_.data() + lo;
-    const rgbdgmm_u32 spare = static_cast<rgbdgmm_u32>(spare_slot(y0)) - lo;
-    const std::size_t rows = row_first_.size();
-    for (std::size_t y = 0; y < rows; ++y) {
-        if (row_first_[y] >= lo + span || row_end_[y] <= lo) continue;  // no sample of this row lands here
-        const int i1 = static_cast<int>(y + 1) * depth_width;
-        for (int i = static_cast<int>(y) * depth_width; i < i1; ++i) {
-            const rgbdgmm_u32 t = tg[i] - lo;
-            const rgbdgmm_u32 j = t < span ? t : spare;
-            const rgbdgmm_u32 k = zk[j];
-            const bool take = zb[i] < k;
-            zk[j] = take ? zb[i] : k;
-            if constexpr (with_winner) {
-                const rgbdgmm_u32 v = wn[j];
-                wn[j] = take ? static_cast<rgbdgmm_u32>(i) : v;
-            }
-        }
-    }
+    for (int y = y0; y < y1; ++y)
+        rgbdgmm_reg_row_range(target_.data() + static_cast<std::ptrdiff_t>(y) * w, w,
+                              &row_first_[static_cast<std::size_t>(y)], &row_end_[static_cast<std::size_t>(y)]);
 }
 
 inline void RegistrationPasses::nearest_rows(const Registration& reg, int y0, int y1, bool with_winner)
@@ -532,10 +489,15 @@ inline void RegistrationPasses::nearest_rows(const Registration& reg, int y0, in
     const rgbdgmm_u32 span = cw * static_cast<rgbdgmm_u32>(y1 - y0);
     std::fill(zkey_.begin() + lo, zkey_.begin() + (lo + span), RGBDGMM_REG_NONE);
     if (span == 0) return;  // an empty band owns no spare slot
+    // with_winner is a constant in each call, once the function is inlined.
+    const int dw = reg.depth_width(), dh = reg.depth_height();
+    const rgbdgmm_u32 spare = static_cast<rgbdgmm_u32>(spare_slot(y0));
     if (with_winner)
-        nearest_band<true>(reg.depth_width(), y0, lo, span);
+        rgbdgmm_reg_nearest_band(dw, dh, row_first_.data(), row_end_.data(), target_.data(), zbits_.data(), zkey_.data(),
+                                 winner_.data(), lo, span, spare, 1);
     else
-        nearest_band<false>(reg.depth_width(), y0, lo, span);
+        rgbdgmm_reg_nearest_band(dw, dh, row_first_.data(), row_end_.data(), target_.data(), zbits_.data(), zkey_.data(),
+                                 winner_.data(), lo, span, spare, 0);
 }
 
 // Pixels with a sample take it without branches (winner always holds a valid

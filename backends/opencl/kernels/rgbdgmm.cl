@@ -217,6 +217,67 @@ __kernel void rgbdgmm_reg_claim_stage(__global const uint* target, __global cons
     rgbdgmm_reg_claim(i, target, zbits, zkey, winner);
 }
 
+/* Passes 1-2 in bands (a CPU device; kernel/registration.h), first the
+ * samples alone over the depth grid, as the scatter stage takes them,
+ * RGBDGMM_REG_SAMPLES neighbouring ones per work-item: a whole block is a
+ * loop of a constant count without branches, which the device compiler
+ * vectorises as the host's compiler does RegistrationPasses::project_range... */
+#define RGBDGMM_REG_SAMPLES 16
+__kernel void rgbdgmm_reg_sample_stage(rgbdgmm_reg_params p, __global const float* dir_x, __global const float* dir_y,
+                                       __global const float* dir_z, __global const RGBDGMM_DEPTH_T* depth,
+                                       __global float* mm, __global uint* target, __global uint* zbits, int depth_pixels)
+{
+    const int first = (int)get_global_id(0) * RGBDGMM_REG_SAMPLES;
+    if (first >= depth_pixels) return;
+    if (first + RGBDGMM_REG_SAMPLES <= depth_pixels) {
+        for (int k = 0; k < RGBDGMM_REG_SAMPLES; ++k) {
+            float v;
+            RGBDGMM_DEPTH_TO_MM(depth[first + k], &v);
+            mm[first + k] = v;
+        }
+        for (int k = 0; k < RGBDGMM_REG_SAMPLES; ++k) rgbdgmm_reg_sample(&p, first + k, dir_x, dir_y, dir_z, mm, target, zbits);
+        return;
+    }
+    for (int i = first; i < depth_pixels; ++i) {
+        float v;
+        RGBDGMM_DEPTH_TO_MM(depth[i], &v);
+        mm[i] = v;
+        rgbdgmm_reg_sample(&p, i, dir_x, dir_y, dir_z, mm, target, zbits);
+    }
+}
+
+/* ... then the colour indices each depth row reaches (one work-item per row) ... */
+__kernel void rgbdgmm_reg_row_range_stage(__global const uint* target, int depth_width, int depth_height,
+                                          __global uint* row_first, __global uint* row_end)
+{
+    const int y = (int)get_global_id(0);
+    if (y >= depth_height) return;
+    uint first, end;
+    rgbdgmm_reg_row_range(target + y * depth_width, depth_width, &first, &end);
+    row_first[y] = first;
+    row_end[y] = end;
+}
+
+/* ... then the nearest sample of each colour pixel, one work-item per band of
+ * band_rows colour rows; band b's spare slot is zkey[colour pixels + 16 b]
+ * (a cache line apart from the next band's). */
+__kernel void rgbdgmm_reg_nearest_stage(rgbdgmm_reg_params p, int band_rows, int with_winner,
+                                        __global const uint* row_first, __global const uint* row_end,
+                                        __global const uint* target, __global const uint* zbits, __global uint* zkey,
+                                        __global uint* winner)
+{
+    const int b = (int)get_global_id(0);
+    const int y0 = b * band_rows;
+    if (y0 >= p.colour_height) return;
+    const int y1 = rgbdgmm_mini(y0 + band_rows, p.colour_height);
+    const uint lo = (uint)(y0 * p.colour_width);
+    const uint span = (uint)((y1 - y0) * p.colour_width);
+    for (uint j = lo; j < lo + span; ++j) zkey[j] = RGBDGMM_REG_NONE;
+    const uint spare = (uint)(p.colour_width * p.colour_height + 16 * b);
+    rgbdgmm_reg_nearest_band(p.depth_width, p.depth_height, row_first, row_end, target, zbits, zkey, winner, lo, span,
+                             spare, with_winner);
+}
+
 /* Pass 3 over the colour grid: registered depth, label and margin. */
 __kernel void rgbdgmm_reg_resolve_stage(rgbdgmm_reg_params p, int fill, __global const uint* zkey,
                                         __global const uint* winner, __global const uchar* label_in,

@@ -35,16 +35,24 @@ typedef std::uint8_t rgbdgmm_u8;
 typedef std::uint16_t rgbdgmm_u16;
 #endif
 
-/* Per-pixel functions the host compiler must inline into the backends' row
- * loops: there the mixture size and channel count are compile-time constants,
- * and a call per pixel would cost more than the work it saves (bench/
- * bench_mixture shows it). Inlining changes no
- * result: every float operation stays as written. OpenCL compilers inline on
- * their own. */
-#if !defined(__OPENCL_C_VERSION__) && (defined(__GNUC__) || defined(__clang__))
+/* Per-pixel functions the compiler must inline into the backends' row loops
+ * and the kernels: there the mixture size and channel count are compile-time
+ * constants, and a call per pixel would cost more than the work it saves
+ * (bench/bench_mixture shows it); an OpenCL compiler such as PoCL's can then
+ * also run neighbouring work-items side by side, which it does not across a
+ * call. Inlining changes no result: every float operation stays as written.
+ * RGBDGMM_HOT_HOST is for the host alone: the mixture update, which already
+ * runs lanes of pixels per work-item, PoCL runs more slowly (and on a deeper
+ * stack) inlined into its work-group loops than called. */
+#if defined(__GNUC__) || defined(__clang__)
 #define RGBDGMM_HOT __attribute__((always_inline))
 #else
 #define RGBDGMM_HOT
+#endif
+#if !defined(__OPENCL_C_VERSION__) && (defined(__GNUC__) || defined(__clang__))
+#define RGBDGMM_HOT_HOST __attribute__((always_inline))
+#else
+#define RGBDGMM_HOT_HOST
 #endif
 
 /* Lanes: the mixture update (mixture.h) runs RGBDGMM_LANES neighbouring

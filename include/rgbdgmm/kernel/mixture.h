@@ -190,7 +190,7 @@ RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_colour_evidence(const rgbdgmm_vf* x, con
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
-RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_mixture_update(RGBDGMM_GLOBAL float* weight, RGBDGMM_GLOBAL float* variance,
+RGBDGMM_INLINE RGBDGMM_HOT_HOST void rgbdgmm_mixture_update(RGBDGMM_GLOBAL float* weight, RGBDGMM_GLOBAL float* variance,
                                                        RGBDGMM_GLOBAL float* mean, RGBDGMM_GLOBAL rgbdgmm_u8* modes_used,
                                                        int first, int plane, int max_modes, int channels,
                                                        const rgbdgmm_vf* x, rgbdgmm_vi update, rgbdgmm_mixture_params p,

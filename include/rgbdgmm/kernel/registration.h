@@ -43,7 +43,10 @@
  * and margin of the very sample that won. Every step is a minimum or a pure
  * function, so the result does not depend on the order in which pixels are
  * processed. A single-threaded loop in ascending i may fuse passes 1 and 2
- * (update the winner whenever the key strictly decreases): same result.
+ * (update the winner whenever the key strictly decreases): same result. The
+ * CPU backends, and the OpenCL backend on a CPU device, do so per band of
+ * colour rows, without atomics (rgbdgmm_reg_row_range and
+ * rgbdgmm_reg_nearest_band after pass 1's samples).
  */
 #ifndef RGBDGMM_KERNEL_REGISTRATION_H
 #define RGBDGMM_KERNEL_REGISTRATION_H
@@ -158,29 +161,35 @@ RGBDGMM_INLINE RGBDGMM_HOT int rgbdgmm_reg_project(const rgbdgmm_reg_params* p, 
     return ok ? v * p->colour_width + u : -1;
 }
 
-/* Pass 1 for depth pixel i. Writes target[i] and zbits[i] (depth grid) and
- * lowers zkey[target] (colour grid) atomically. */
-RGBDGMM_INLINE void rgbdgmm_reg_scatter(const rgbdgmm_reg_params* p, int i, RGBDGMM_GLOBAL const float* dir_x,
+/* Pass 1's sample of depth pixel i: writes target[i] and zbits[i] (depth
+ * grid; RGBDGMM_REG_NONE for both where it lands nowhere) and returns the
+ * colour pixel, or -1. */
+RGBDGMM_INLINE RGBDGMM_HOT int rgbdgmm_reg_sample(const rgbdgmm_reg_params* p, int i, RGBDGMM_GLOBAL const float* dir_x,
+                                      RGBDGMM_GLOBAL const float* dir_y, RGBDGMM_GLOBAL const float* dir_z,
+                                      RGBDGMM_GLOBAL const float* depth_mm, RGBDGMM_GLOBAL rgbdgmm_u32* target,
+                                      RGBDGMM_GLOBAL rgbdgmm_u32* zbits)
+{
+    float zc;
+    int j = rgbdgmm_reg_project(p, dir_x[i], dir_y[i], dir_z[i], depth_mm[i], &zc);
+    target[i] = j < 0 ? RGBDGMM_REG_NONE : (rgbdgmm_u32)j;
+    zbits[i] = j < 0 ? RGBDGMM_REG_NONE : rgbdgmm_reg_float_bits(zc);
+    return j;
+}
+
+/* Pass 1 for depth pixel i: its sample, and zkey[target] (colour grid)
+ * lowered atomically. */
+RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_reg_scatter(const rgbdgmm_reg_params* p, int i, RGBDGMM_GLOBAL const float* dir_x,
                                         RGBDGMM_GLOBAL const float* dir_y, RGBDGMM_GLOBAL const float* dir_z,
                                         RGBDGMM_GLOBAL const float* depth_mm, RGBDGMM_GLOBAL rgbdgmm_u32* target,
                                         RGBDGMM_GLOBAL rgbdgmm_u32* zbits, RGBDGMM_ATOMIC_GLOBAL rgbdgmm_u32* zkey)
 {
-    float zc;
-    int j = rgbdgmm_reg_project(p, dir_x[i], dir_y[i], dir_z[i], depth_mm[i], &zc);
-    if (j < 0) {
-        target[i] = RGBDGMM_REG_NONE;
-        zbits[i] = RGBDGMM_REG_NONE;
-        return;
-    }
-    rgbdgmm_u32 bits = rgbdgmm_reg_float_bits(zc);
-    target[i] = (rgbdgmm_u32)j;
-    zbits[i] = bits;
-    rgbdgmm_atomic_min_u32(zkey + j, bits);
+    int j = rgbdgmm_reg_sample(p, i, dir_x, dir_y, dir_z, depth_mm, target, zbits);
+    if (j >= 0) rgbdgmm_atomic_min_u32(zkey + j, zbits[i]);
 }
 
 /* Pass 2 for depth pixel i: among the samples at the nearest depth of their
  * colour pixel, the smallest depth-pixel index wins. */
-RGBDGMM_INLINE void rgbdgmm_reg_claim(int i, RGBDGMM_GLOBAL const rgbdgmm_u32* target,
+RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_reg_claim(int i, RGBDGMM_GLOBAL const rgbdgmm_u32* target,
                                       RGBDGMM_GLOBAL const rgbdgmm_u32* zbits, RGBDGMM_ATOMIC_GLOBAL rgbdgmm_u32* zkey,
                                       RGBDGMM_ATOMIC_GLOBAL rgbdgmm_u32* winner)
 {
@@ -189,10 +198,77 @@ RGBDGMM_INLINE void rgbdgmm_reg_claim(int i, RGBDGMM_GLOBAL const rgbdgmm_u32* t
     if (zkey[j] == zbits[i]) rgbdgmm_atomic_min_u32(winner + j, (rgbdgmm_u32)i);
 }
 
+/* ---- passes 1-2 without atomics (a CPU's threads) ----
+ * Each thread owns a band of colour rows and visits, in ascending index, the
+ * samples of the depth rows that reach it: plain loads and stores leave the
+ * bits of the atomic scatter + claim (a minimum does not depend on order),
+ * where the atomic version pays two locked compare-and-swaps per sample,
+ * contended wherever samples collide. */
+
+/* The colour indices [*first, *end) the samples of one depth row reach
+ * (t: the row's `width` targets of pass 1); RGBDGMM_REG_NONE and 0 when none
+ * lands anywhere. Plain unsigned minima and maxima, which vectorise:
+ * RGBDGMM_REG_NONE never lowers first, and NONE + 1 wraps to 0, which never
+ * raises end. */
+RGBDGMM_INLINE void rgbdgmm_reg_row_range(RGBDGMM_GLOBAL const rgbdgmm_u32* t, int width, rgbdgmm_u32* first,
+                                          rgbdgmm_u32* end)
+{
+    rgbdgmm_u32 lo = RGBDGMM_REG_NONE;
+    rgbdgmm_u32 hi = 0u;
+    for (int x = 0; x < width; ++x) {
+        lo = t[x] < lo ? t[x] : lo;
+        rgbdgmm_u32 past = t[x] + 1u;
+        hi = past > hi ? past : hi;
+    }
+    *first = lo;
+    *end = hi;
+}
+
+/* Passes 1-2 for the colour pixels [lo, lo + span) of one band, from pass 1's
+ * samples (target, zbits: depth grid) and every depth row's range
+ * (rgbdgmm_reg_row_range): each sample landing there, in ascending index,
+ * lowers zkey when strictly nearer and then, with_winner, names itself the
+ * winner. That is the minimum key and, among equal keys, the smallest index:
+ * what the scatter and claim leave. The band's zkey must hold
+ * RGBDGMM_REG_NONE first. Samples landing elsewhere (another band, or
+ * nowhere: RGBDGMM_REG_NONE wraps to >= span) go to the band's own spare
+ * slot, zkey[spare] and winner[spare] past the image, instead of behind a
+ * branch: holes and occlusions are irregular, and mispredictions would
+ * dominate the loop. Depth rows whose samples all land elsewhere are
+ * skipped. */
+RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_reg_nearest_band(int depth_width, int depth_height,
+                                                         RGBDGMM_GLOBAL const rgbdgmm_u32* row_first,
+                                                         RGBDGMM_GLOBAL const rgbdgmm_u32* row_end,
+                                                         RGBDGMM_GLOBAL const rgbdgmm_u32* target,
+                                                         RGBDGMM_GLOBAL const rgbdgmm_u32* zbits,
+                                                         RGBDGMM_GLOBAL rgbdgmm_u32* zkey,
+                                                         RGBDGMM_GLOBAL rgbdgmm_u32* winner, rgbdgmm_u32 lo,
+                                                         rgbdgmm_u32 span, rgbdgmm_u32 spare, int with_winner)
+{
+    RGBDGMM_GLOBAL rgbdgmm_u32* zk = zkey + lo;
+    RGBDGMM_GLOBAL rgbdgmm_u32* wn = winner + lo;
+    rgbdgmm_u32 spare_at = spare - lo;
+    for (int y = 0; y < depth_height; ++y) {
+        if (row_first[y] >= lo + span || row_end[y] <= lo) continue; /* no sample of this row lands here */
+        int i1 = (y + 1) * depth_width;
+        for (int i = y * depth_width; i < i1; ++i) {
+            rgbdgmm_u32 t = target[i] - lo;
+            rgbdgmm_u32 j = t < span ? t : spare_at;
+            rgbdgmm_u32 k = zk[j];
+            int take = zbits[i] < k;
+            zk[j] = take ? zbits[i] : k;
+            if (with_winner) {
+                rgbdgmm_u32 v = wn[j];
+                wn[j] = take ? (rgbdgmm_u32)i : v;
+            }
+        }
+    }
+}
+
 /* One candidate pair for crack fill: colour pixels ja and jb on opposite
  * sides. If both have samples within the tolerance, the nearer of them (ja
  * on a tie) replaces *best when strictly nearer than *best_key. */
-RGBDGMM_INLINE void rgbdgmm_reg_crack_pair(const rgbdgmm_reg_params* p, RGBDGMM_GLOBAL const rgbdgmm_u32* zkey, int ja,
+RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_reg_crack_pair(const rgbdgmm_reg_params* p, RGBDGMM_GLOBAL const rgbdgmm_u32* zkey, int ja,
                                            int jb, int* best, rgbdgmm_u32* best_key)
 {
     rgbdgmm_u32 a = zkey[ja];
@@ -219,7 +295,7 @@ RGBDGMM_INLINE void rgbdgmm_reg_crack_pair(const rgbdgmm_reg_params* p, RGBDGMM_
  * close the pixel where an empty row crosses an empty column. Gaps wider
  * than one pixel and depth edges beyond the tolerance (occlusion shadows)
  * stay empty; an isolated sensor dropout inside a surface is closed too. */
-RGBDGMM_INLINE int rgbdgmm_reg_crack_source(const rgbdgmm_reg_params* p, int x, int y, int fill,
+RGBDGMM_INLINE RGBDGMM_HOT int rgbdgmm_reg_crack_source(const rgbdgmm_reg_params* p, int x, int y, int fill,
                                             RGBDGMM_GLOBAL const rgbdgmm_u32* zkey)
 {
     int w = p->colour_width;
@@ -242,7 +318,7 @@ RGBDGMM_INLINE int rgbdgmm_reg_crack_source(const rgbdgmm_reg_params* p, int x, 
 
 /* Pass 3 for colour pixel (x, y): depth (mm, 0 = none), the winning depth
  * pixel's label (0 if none) and margin (-1.0f if none). fill: 0 or 1. */
-RGBDGMM_INLINE void rgbdgmm_reg_resolve(const rgbdgmm_reg_params* p, int x, int y, int fill,
+RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_reg_resolve(const rgbdgmm_reg_params* p, int x, int y, int fill,
                                         RGBDGMM_GLOBAL const rgbdgmm_u32* zkey,
                                         RGBDGMM_GLOBAL const rgbdgmm_u32* winner,
                                         RGBDGMM_GLOBAL const rgbdgmm_u8* label_in,
@@ -264,7 +340,7 @@ RGBDGMM_INLINE void rgbdgmm_reg_resolve(const rgbdgmm_reg_params* p, int x, int 
 }
 
 /* Pass 3 when only depth is registered (pass 2 skipped). */
-RGBDGMM_INLINE void rgbdgmm_reg_resolve_depth(const rgbdgmm_reg_params* p, int x, int y, int fill,
+RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_reg_resolve_depth(const rgbdgmm_reg_params* p, int x, int y, int fill,
                                               RGBDGMM_GLOBAL const rgbdgmm_u32* zkey, RGBDGMM_GLOBAL float* depth_out)
 {
     int s = rgbdgmm_reg_crack_source(p, x, y, fill, zkey);

@@ -27,12 +27,9 @@
 // very loops of the scalar reference, which runs them as one band over all
 // rows. The per-sample arithmetic is rgbdgmm_reg_project and the
 // resolve/crack fill rgbdgmm_reg_resolve(_depth), the functions the OpenCL
-// kernels run. The scatter's minima are taken per colour band instead of
-// with rgbdgmm_atomic_min_u32: each band owns its colour pixels and visits
-// the samples landing there in ascending index, which leaves the bits of the
-// atomic scatter + claim (a minimum does not depend on order) with plain
-// loads and stores, where the atomic version pays two locked
-// compare-and-swaps per sample, contended wherever samples collide.
+// kernels run. The nearest samples are found per colour band
+// (rgbdgmm_reg_nearest_band, as the OpenCL backend does on a CPU device):
+// plain loads and stores that leave the bits of the atomic scatter + claim.
 #pragma once
 
 #include <algorithm>

@@ -20,12 +20,15 @@
 //
 // Registration (engine_contract.hpp: process_registered and
 // process_raw_registered) runs the passes of kernel/registration.h as
-// kernels of their own (scatter, claim, resolve; rgbdgmm_reg_params by value,
-// its layout being 19 four-byte members in both languages), enqueued on the
-// compute queue between the depth mixture and fusion (foreground order) or
-// before the mixtures (raw-depth order), after zkey/winner are filled with
-// RGBDGMM_REG_NONE. The lookup table is uploaded once per engine and
-// Registration. The registered planes download with the masks.
+// kernels of their own (rgbdgmm_reg_params by value, its layout being 19
+// four-byte members in both languages), enqueued on the compute queue between
+// the depth mixture and fusion (foreground order) or before the mixtures
+// (raw-depth order): on a GPU scatter and claim, with atomic minima, after
+// zkey/winner are filled with RGBDGMM_REG_NONE; on a CPU device the samples,
+// each depth row's reach and the nearest sample per band of colour rows, with
+// plain loads and stores (Options::nearest_sample); then resolve. The lookup
+// table is uploaded once per engine and Registration. The registered planes
+// download with the masks.
 #pragma once
 
 #include <array>
@@ -69,6 +72,16 @@ struct OpenCLBackend {
         /// callers that read masks only (as OpenCV's MOG2 returns).
         masks,
     };
+    /// How registration finds each colour pixel's nearest depth sample
+    /// (kernel/registration.h, passes 1-2). Never changes a result.
+    enum class NearestSample {
+        device_choice,  ///< banded on a CPU device, atomic on a GPU
+        atomic,         ///< one work-item per depth sample, atomic minima (scatter + claim)
+        /// One work-item per band of colour rows visiting the samples that
+        /// land there, with plain loads and stores: a CPU runs locked atomics
+        /// slowly, a GPU has too few bands to fill it.
+        banded,
+    };
     struct Options {
         int platform = -1;  ///< with device: an explicit choice; -1 = environment / default
         int device = -1;
@@ -92,6 +105,7 @@ struct OpenCLBackend {
         /// of two from 1 to 64 (every launch's size is a multiple of 64).
         /// Never changes a result.
         int work_group_size = 0;
+        NearestSample nearest_sample = NearestSample::device_choice;
     };
 
     template <class P>
@@ -126,6 +140,8 @@ struct OpenCLBackend {
                 throw std::invalid_argument("rgbdgmm: OpenCLBackend: work_group_size = " + std::to_string(wg) +
                                             "; the device takes at most " + std::to_string(info.max_work_group_size));
             work_group_size_ = static_cast<std::size_t>(wg);
+            banded_ = options.nearest_sample == NearestSample::banded ||
+                      (options.nearest_sample == NearestSample::device_choice && !info.gpu);
             if (wg == 0 && !info.gpu)
                 for (work_group_size_ = 64; work_group_size_ > info.max_work_group_size;) work_group_size_ /= 2;
             build();
@@ -254,8 +270,7 @@ struct OpenCLBackend {
         /// grid (same layout) and returns it; every stage then reads it.
         cl_mem register_raw_depth(const Registration& reg, Slot& s)
         {
-            reset_keys(false);
-            scatter(reg, s.depth.device.get(), s.ev_up_depth.get());
+            nearest_samples(reg, s.depth.device.get(), s.ev_up_depth.get(), false);
             cl_kernel k = resolve_depth_kernel_.get();
             opencl::set_args(k, reg.params(), cl_int(reg.fills_cracks() ? 1 : 0), reg_.zkey.get(),
                              reg_.registered_mm.get(), reg_.registered_depth.get());
@@ -287,12 +302,7 @@ struct OpenCLBackend {
         /// depth frame as uploaded, the masks the depth stage wrote).
         void register_depth_foreground(const Registration& reg, Slot& s)
         {
-            reset_keys(true);
-            scatter(reg, s.depth.device.get(), nullptr);
-            cl_kernel c = claim_kernel_.get();
-            opencl::set_args(c, reg_.target.get(), reg_.zbits.get(), reg_.zkey.get(), reg_.winner.get(),
-                             cl_int(reg_.depth_pixels));
-            launch("claim", c, reg_.depth_global, &s.ev_compute);
+            nearest_samples(reg, s.depth.device.get(), nullptr, true);
             cl_kernel r = resolve_kernel_.get();
             opencl::set_args(r, reg.params(), cl_int(reg.fills_cracks() ? 1 : 0), reg_.zkey.get(), reg_.winner.get(),
                              s.depth_mask.device.get(), s.depth_margin.device.get(), s.registered_mm.device.get(),
@@ -362,20 +372,51 @@ struct OpenCLBackend {
         /// One launch of `k` over `global` work-items on the compute queue,
         /// after those of `after` that are not null (the upload queue's
         /// events; the compute queue orders the kernels among themselves).
-        /// Its event goes into *done, where given.
+        /// Its event goes into *done, where given. Work-groups of `group`
+        /// work-items; 0 = the engine's (Options::work_group_size).
         void launch(const char* stage, cl_kernel k, std::size_t global, opencl::detail::Event* done,
-                    std::array<cl_event, 2> after = {})
+                    std::array<cl_event, 2> after = {}, std::size_t group = 0)
         {
             cl_event waits[2];
             cl_uint count = 0;
             for (cl_event e : after)
                 if (e) waits[count++] = e;
             cl_event ev = nullptr;
-            const std::size_t* local = work_group_size_ > 0 ? &work_group_size_ : nullptr;
+            if (group == 0) group = work_group_size_;
+            const std::size_t* local = group > 0 ? &group : nullptr;
             const cl_int st = clEnqueueNDRangeKernel(compute_.get(), k, 1, nullptr, &global, local, count,
                                                      count ? waits : nullptr, done ? &ev : nullptr);
             if (st != CL_SUCCESS) opencl::check(st, (std::string("clEnqueueNDRangeKernel(") + stage + ")").c_str());
             if (done) done->reset(ev);
+        }
+        /// Passes 1-2 over the depth frame `depth` (after the upload `after`,
+        /// if any): zkey, and with_winner the winner, of every colour pixel.
+        void nearest_samples(const Registration& reg, cl_mem depth, cl_event after, bool with_winner)
+        {
+            if (!banded_) {
+                reset_keys(with_winner);
+                scatter(reg, depth, after);
+                if (!with_winner) return;
+                cl_kernel c = claim_kernel_.get();
+                opencl::set_args(c, reg_.target.get(), reg_.zbits.get(), reg_.zkey.get(), reg_.winner.get(),
+                                 cl_int(reg_.depth_pixels));
+                launch("claim", c, reg_.depth_global, nullptr);
+                return;
+            }
+            cl_kernel k = sample_kernel_.get();
+            opencl::set_args(k, reg.params(), reg_.dir_x.get(), reg_.dir_y.get(), reg_.dir_z.get(), depth,
+                             reg_.mm.get(), reg_.target.get(), reg_.zbits.get(), cl_int(reg_.depth_pixels));
+            launch("sample", k, round_up((reg_.depth_pixels + 15) / 16, 64), nullptr, {after});  // RGBDGMM_REG_SAMPLES each
+            cl_kernel r = row_range_kernel_.get();
+            opencl::set_args(r, reg_.target.get(), cl_int(reg.depth_width()), cl_int(reg.depth_height()),
+                             reg_.row_first.get(), reg_.row_end.get());
+            launch("row_range", r, round_up(static_cast<std::size_t>(reg.depth_height()), 64), nullptr);
+            cl_kernel n = nearest_kernel_.get();
+            opencl::set_args(n, reg.params(), cl_int(reg_.band_rows), cl_int(with_winner ? 1 : 0), reg_.row_first.get(),
+                             reg_.row_end.get(), reg_.target.get(), reg_.zbits.get(), reg_.zkey.get(), reg_.winner.get());
+            // A band is a large piece of work: one per work-group, so that
+            // the device spreads them over all its cores.
+            launch("nearest", n, static_cast<std::size_t>(reg_.bands), nullptr, {}, 1);
         }
         /// Pass 0 on the compute queue: no sample yet.
         void reset_keys(bool with_winner)
@@ -431,8 +472,15 @@ struct OpenCLBackend {
             reg_.mm = make_buffer(c, CL_MEM_READ_WRITE, nd * sizeof(float));
             reg_.target = make_buffer(c, CL_MEM_READ_WRITE, nd * sizeof(cl_uint));
             reg_.zbits = make_buffer(c, CL_MEM_READ_WRITE, nd * sizeof(cl_uint));
-            reg_.zkey = make_buffer(c, CL_MEM_READ_WRITE, nc * sizeof(cl_uint));
-            reg_.winner = make_buffer(c, CL_MEM_READ_WRITE, nc * sizeof(cl_uint));
+            // Banded: about 64 bands (a few per thread on the CPUs that run
+            // them), each with its spare slot past the image, 16 apart.
+            reg_.band_rows = (reg.colour_height() + 63) / 64;
+            reg_.bands = (reg.colour_height() + reg_.band_rows - 1) / reg_.band_rows;
+            const std::size_t slots = nc + (banded_ ? 16 * static_cast<std::size_t>(reg_.bands) : 0);
+            reg_.zkey = make_buffer(c, CL_MEM_READ_WRITE, slots * sizeof(cl_uint));
+            reg_.winner = make_buffer(c, CL_MEM_READ_WRITE, slots * sizeof(cl_uint));
+            reg_.row_first = make_buffer(c, CL_MEM_READ_WRITE, static_cast<std::size_t>(reg.depth_height()) * sizeof(cl_uint));
+            reg_.row_end = make_buffer(c, CL_MEM_READ_WRITE, static_cast<std::size_t>(reg.depth_height()) * sizeof(cl_uint));
             reg_.registered_mm = make_buffer(c, CL_MEM_READ_WRITE, nc * sizeof(float));
             reg_.registered_depth = make_buffer(c, CL_MEM_READ_WRITE, nc * bytes_per_pixel(P::depth_layout::format));
             const std::size_t depth_bytes = nd * bytes_per_pixel(P::depth_layout::format);
@@ -545,6 +593,8 @@ struct OpenCLBackend {
         /// Work-items per work-group of every launch; 0 = the driver's choice
         /// (Options::work_group_size).
         int work_group_size() const { return static_cast<int>(work_group_size_); }
+        /// How registration finds the nearest samples here (atomic or banded).
+        NearestSample nearest_sample() const { return banded_ ? NearestSample::banded : NearestSample::atomic; }
         /// engine_contract.hpp: the rows as `streams` cameras' frames.
         void set_streams(int streams)
         {
@@ -596,6 +646,9 @@ struct OpenCLBackend {
             }
             if constexpr (P::has_depth) {
                 scatter_kernel_ = kernel("rgbdgmm_reg_scatter_stage");
+                sample_kernel_ = kernel("rgbdgmm_reg_sample_stage");
+                row_range_kernel_ = kernel("rgbdgmm_reg_row_range_stage");
+                nearest_kernel_ = kernel("rgbdgmm_reg_nearest_stage");
                 claim_kernel_ = kernel("rgbdgmm_reg_claim_stage");
                 resolve_kernel_ = kernel("rgbdgmm_reg_resolve_stage");
                 resolve_depth_kernel_ = kernel("rgbdgmm_reg_resolve_depth_stage");
@@ -674,7 +727,7 @@ struct OpenCLBackend {
         std::string build_options_;
         opencl::detail::Kernel colour_kernel_, depth_kernel_, fuse_kernel_;
         opencl::detail::Kernel fuse_registered_kernel_, count_kernel_, scatter_kernel_, claim_kernel_, resolve_kernel_,
-            resolve_depth_kernel_;
+            resolve_depth_kernel_, sample_kernel_, row_range_kernel_, nearest_kernel_;
         RegBuffers reg_;
         opencl::detail::Queue upload_, compute_, download_;
         MixtureBuffers colour_, depth_;
@@ -683,6 +736,7 @@ struct OpenCLBackend {
         opencl::detail::Mem fusion_counts_;  ///< the frame context's two counts per stream (rgbdgmm_fusion_count_stage)
         std::size_t count_stride_ = 64;      ///< counting work-items per stream
         std::size_t work_group_size_ = 0;    ///< every launch's local size; 0 = the driver's
+        bool banded_ = false;                ///< NearestSample::banded, as chosen for the device
         std::vector<Slot> slots_;
         std::uint64_t head_ = 0;
         std::uint64_t tail_ = 0;

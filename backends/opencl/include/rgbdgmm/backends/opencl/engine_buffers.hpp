@@ -117,7 +117,9 @@ struct RegBuffers {
     const Registration* owner = nullptr;
     std::size_t depth_pixels = 0, colour_pixels = 0, depth_global = 0, colour_global = 0;
     Mem dir_x, dir_y, dir_z, mm, target, zbits;    // depth grid
-    Mem zkey, winner, registered_mm, registered_depth;  // colour grid
+    Mem zkey, winner, registered_mm, registered_depth;  // colour grid (zkey, winner: banded, the spare slots too)
+    Mem row_first, row_end;                             // per depth row (banded)
+    int band_rows = 1, bands = 1;                       // banded: colour rows per band, bands
 };
 
 }  // namespace detail
