@@ -43,7 +43,14 @@
 // queues, buffers and kernel objects and only shares the context and the
 // compiled program, so several cameras on one device never wait on each
 // other's frames. One engine is used by one thread at a time; different
-// engines may be used from different threads.
+// engines may be made and used from different threads (device discovery,
+// the ICD loader's first call, runs one thread at a time).
+//
+// Tuning, none of which changes a result (Options): lanes (pixels per
+// work-item of the mixture stages), work_group_size (64 on a CPU device, the
+// driver's on a GPU), outputs (Outputs::masks: the masks alone come back)
+// and nearest_sample (registration's nearest-sample passes in bands of
+// colour rows on a CPU device, with atomics on a GPU).
 //
 // The parts, in rgbdgmm/backends/opencl/: error.hpp (opencl::Error, check),
 // handle.hpp (owning cl_* handles), device.hpp (DeviceInfo, list_devices,
