@@ -389,4 +389,27 @@ std::string GroupMember::take_notice()
     return std::exchange(record_->notice, std::string());
 }
 
+GroupResult submit_or_go_alone(GroupMember& member, GstElement* element, const std::string& element_type,
+                               const GroupFrame& frame, std::vector<std::uint8_t>& mask,
+                               std::optional<rgbdgmm::State>& pending)
+{
+    const GroupResult r = member.submit(frame, mask);
+    if (r.outcome == GroupResult::alone) {
+        const std::string notice = member.take_notice();
+        if (!notice.empty()) post_warning(element, element_type + ": " + notice);
+        if (std::optional<rgbdgmm::State> s = member.take_state()) pending = std::move(s);
+    }
+    return r;
+}
+
+std::optional<rgbdgmm::State> leave_at_end_of_stream(GroupMember* member, bool has_own_model,
+                                                     std::optional<rgbdgmm::State>& pending)
+{
+    if (!member) return std::nullopt;
+    member->leave();
+    std::optional<rgbdgmm::State> s = member->take_state();
+    if (s && !has_own_model) pending = s;
+    return s;
+}
+
 }  // namespace rgbdgmm_gst

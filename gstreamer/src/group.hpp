@@ -129,4 +129,17 @@ private:
     std::shared_ptr<MemberRecord> record_;
 };
 
+/// member.submit(), and where the member goes on alone from this frame: the
+/// group's notice posted on `element` as a warning of `element_type`, and the
+/// stream's model moved into `pending`, which the element's own model starts from.
+GroupResult submit_or_go_alone(GroupMember& member, GstElement* element, const std::string& element_type,
+                               const GroupFrame& frame, std::vector<std::uint8_t>& mask,
+                               std::optional<rgbdgmm::State>& pending);
+
+/// End of stream: leaves the group (if `member`) and gives the stream's model
+/// it hands back, also kept in `pending` where the element has no model of its
+/// own (frames after a seek run alone on it). Nothing without a group.
+std::optional<rgbdgmm::State> leave_at_end_of_stream(GroupMember* member, bool has_own_model,
+                                                     std::optional<rgbdgmm::State>& pending);
+
 }  // namespace rgbdgmm_gst

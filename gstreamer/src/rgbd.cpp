@@ -410,15 +410,13 @@ GstFlowReturn segment_frame(RgbdgmmRgbd* self, GstBuffer* colour_buffer, GstCloc
     const std::uint8_t* mask = nullptr;
     int streams = 1;
     if (st.member && !st.model) {
-        const GroupResult r = st.member->submit(GroupFrame{colour.mat(CV_8UC3), depth_mat, now}, st.group_mask);
+        const GroupResult r = submit_or_go_alone(*st.member, element_of(self), "rgbdgmmrgbd",
+                                                 GroupFrame{colour.mat(CV_8UC3), depth_mat, now}, st.group_mask,
+                                                 st.pending_state);
         if (r.outcome == GroupResult::flushing) return GST_FLOW_FLUSHING;
         if (r.outcome == GroupResult::masks) {
             mask = st.group_mask.data();
             streams = r.streams;
-        } else {
-            const std::string notice = st.member->take_notice();
-            if (!notice.empty()) post_warning(element_of(self), "rgbdgmmrgbd: " + notice);
-            if (std::optional<rgbdgmm::State> s = st.member->take_state()) st.pending_state = std::move(s);
         }
     }
     if (!mask)
@@ -473,13 +471,8 @@ GstFlowReturn aggregate_step(RgbdgmmRgbd* self, bool timeout)
         if (!gst_aggregator_pad_is_eos(self->colour_pad)) return GST_AGGREGATOR_FLOW_NEED_DATA;
         if (!st.finished) {
             st.finished = true;
-            // Leaving hands the stream's model back; kept as the next model too (a seek runs alone on it).
-            std::optional<rgbdgmm::State> s;
-            if (st.member) {
-                st.member->leave();
-                s = st.member->take_state();
-                if (s && !st.model) st.pending_state = s;
-            }
+            std::optional<rgbdgmm::State> s =
+                leave_at_end_of_stream(st.member.get(), st.model != nullptr, st.pending_state);
             if (!s && st.model) s = st.model->state();
             if (!st.running.state_file.empty() && st.had_frame && s) save_state_file(*s, st.running.state_file);
         }

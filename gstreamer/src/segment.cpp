@@ -217,7 +217,9 @@ GstFlowReturn transform_frame(GstVideoFilter* filter, GstVideoFrame* in, GstVide
         const std::uint8_t* mask = nullptr;
         int streams = 1;
         if (st.member && !st.model) {
-            const GroupResult r = st.member->submit(GroupFrame{colour, cv::Mat(), now}, st.group_mask);
+            const GroupResult r = submit_or_go_alone(*st.member, element_of(self), "rgbdgmmsegment",
+                                                     GroupFrame{colour, cv::Mat(), now}, st.group_mask,
+                                                     st.pending_state);
             if (r.outcome == GroupResult::flushing) {
                 ret = GST_FLOW_FLUSHING;
                 return;
@@ -226,9 +228,6 @@ GstFlowReturn transform_frame(GstVideoFilter* filter, GstVideoFrame* in, GstVide
                 mask = st.group_mask.data();
                 streams = r.streams;
             } else {
-                const std::string notice = st.member->take_notice();
-                if (!notice.empty()) post_warning(element_of(self), "rgbdgmmsegment: " + notice);
-                if (std::optional<rgbdgmm::State> s = st.member->take_state()) st.pending_state = std::move(s);
                 ensure_model(self, width, height);
             }
         }
@@ -242,17 +241,6 @@ GstFlowReturn transform_frame(GstVideoFilter* filter, GstVideoFrame* in, GstVide
         set_group_streams(self, streams);
     });
     return ok ? ret : GST_FLOW_ERROR;
-}
-
-/// At end of stream, leaving the group hands the stream's model back; it is
-/// kept as the element's next model too (frames after a seek run alone on it).
-std::optional<rgbdgmm::State> leave_group(SegmentState& st)
-{
-    if (!st.member) return std::nullopt;
-    st.member->leave();
-    std::optional<rgbdgmm::State> s = st.member->take_state();
-    if (s && !st.model) st.pending_state = s;
-    return s;
 }
 
 /// End of stream: the model goes to the state file before EOS goes on. A
@@ -272,7 +260,8 @@ gboolean sink_event(GstBaseTransform* trans, GstEvent* event)
     if (GST_EVENT_TYPE(event) == GST_EVENT_EOS) {
         const bool saved = guarded(element_of(self), [&] {
             SegmentState& st = *self->state;
-            std::optional<rgbdgmm::State> s = leave_group(st);
+            std::optional<rgbdgmm::State> s =
+                leave_at_end_of_stream(st.member.get(), st.model != nullptr, st.pending_state);
             if (!s && st.model) s = st.model->state();
             if (!st.running.state_file.empty() && st.had_frame && s) save_state_file(*s, st.running.state_file);
         });
