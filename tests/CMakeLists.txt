@@ -26,6 +26,8 @@ function(rgbdgmm_add_test name)
     target_include_directories(test_${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
     target_compile_definitions(test_${name} PRIVATE RGBDGMM_SHARED_DATA="${RGBDGMM_SHARED_DATA}")
     add_test(NAME ${name} COMMAND test_${name})
+    # Exit 77: a case could not run here (tests/skip.hpp): SKIP, not a pass.
+    set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77)
 endfunction()
 
 rgbdgmm_add_test(mixture test_mixture.cpp)
@@ -34,8 +36,6 @@ rgbdgmm_add_test(segmenter test_segmenter.cpp)
 rgbdgmm_add_test(segmenter_registration test_segmenter_registration.cpp)
 rgbdgmm_add_test(opencv_agreement test_opencv_agreement.cpp LIBS opencv)
 rgbdgmm_add_test(opencv_agreement_wallflower test_opencv_agreement_wallflower.cpp LIBS opencv)
-# Exit 77 = the clip is absent: SKIP, not a pass.
-set_tests_properties(opencv_agreement opencv_agreement_wallflower PROPERTIES SKIP_RETURN_CODE 77)
 rgbdgmm_add_test(metrics test_metrics.cpp)
 # A pool whose threads cannot all start must throw, not hang: the timeout
 # turns a hang into a failure.
@@ -46,7 +46,6 @@ if(TARGET rgbdgmm::opencv)
     # The OpenCV drop-in subtractors (rgbdgmm/opencv/subtractor.hpp) against MOG2
     # on vtest.avi on every backend, and the RGB-D one against Segmenter.
     rgbdgmm_add_test(opencv_subtractor test_opencv_subtractor.cpp LIBS opencv rgbdgmm::backends)
-    set_tests_properties(opencv_subtractor PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
 # An outside project using an installed copy through find_package(rgbdgmm).

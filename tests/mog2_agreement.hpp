@@ -1,8 +1,8 @@
 // The colour mixture against OpenCV's own cv::BackgroundSubtractorMOG2 on a
 // real clip, both with MOG2's defaults (shadows on) and with shadows off:
 // every mask byte of every frame, and getBackgroundImage() against
-// background_colour(), must be equal. A clip that is absent ends the program
-// with exit code 77, which ctest reports as SKIP (tests/CMakeLists.txt).
+// background_colour(), must be equal. A case whose clip is absent reports
+// SKIP (tests/skip.hpp); the program's other cases still run.
 #pragma once
 
 #include <doctest/doctest.h>
@@ -12,7 +12,6 @@
 #include <opencv2/video/background_segm.hpp>
 
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <functional>
@@ -23,21 +22,31 @@
 
 #include "rgbdgmm/opencv.hpp"
 #include "rgbdgmm/rgbdgmm.hpp"
+#include "skip.hpp"
 
 namespace mog2 {
 
 inline bool exists(const std::string& path) { return std::ifstream(path).good(); }
 
-/// The first of `paths` that exists; none: says so and exits 77 (SKIP).
+/// The first of `paths` that exists; none: reports the case as skipped,
+/// naming what was looked for, and returns "" (the caller returns).
 inline std::string find_or_skip(const std::vector<std::string>& paths, const char* what)
 {
     for (const std::string& p : paths)
         if (exists(p)) return p;
     std::string tried;
     for (const std::string& p : paths) tried += "\n  " + p;
-    std::printf("SKIP: %s not found; looked for:%s\n", what, tried.c_str());
-    std::fflush(stdout);
-    std::exit(77);
+    rgbdgmm_test::skip(std::string(what) + " not found; looked for:" + tried);
+    return {};
+}
+
+/// OpenCV's sample clip: beside the project (../shared/data) or where
+/// Debian's opencv-doc installs it; "" (the case skipped) without either.
+inline std::string vtest_or_skip()
+{
+    return find_or_skip({std::string(RGBDGMM_SHARED_DATA) + "/opencv-samples/vtest.avi",
+                         "/usr/share/doc/opencv-doc/examples/data/vtest.avi"},
+                        "vtest.avi (apt-get install opencv-doc)");
 }
 
 /// Where the first mismatch of two same-sized images lies, or "" if none.

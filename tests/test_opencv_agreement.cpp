@@ -1,16 +1,15 @@
 // The README's claim: the colour mixture gives OpenCV's
 // cv::BackgroundSubtractorMOG2's masks exactly, with MOG2's defaults, on
 // OpenCV's own sample video (vtest.avi, 795 frames, from Debian's opencv-doc,
-// which .ci/setup installs). SKIPs (exit 77) when the clip is absent.
+// which .ci/setup installs). SKIPs when the clip is absent.
 #include "mog2_agreement.hpp"
 
 #include <opencv2/videoio.hpp>
 
 TEST_CASE("identical to cv::BackgroundSubtractorMOG2 on all of vtest.avi, shadows on and off")
 {
-    const std::string path = mog2::find_or_skip({std::string(RGBDGMM_SHARED_DATA) + "/opencv-samples/vtest.avi",
-                                                 "/usr/share/doc/opencv-doc/examples/data/vtest.avi"},
-                                                "vtest.avi (apt-get install opencv-doc)");
+    const std::string path = mog2::vtest_or_skip();
+    if (path.empty()) return;
     for (bool shadows : {true, false}) {
         cv::VideoCapture video(path);
         REQUIRE(video.isOpened());
@@ -24,9 +23,8 @@ TEST_CASE("identical to cv::BackgroundSubtractorMOG2 on all of vtest.avi, shadow
 TEST_CASE_TEMPLATE("ColourRgb8, ColourBgra8 and Gray8: identical to cv::BackgroundSubtractorMOG2 on vtest.avi", Colour,
                    rgbdgmm::ColourRgb8, rgbdgmm::ColourBgra8, rgbdgmm::Gray8)
 {
-    const std::string path = mog2::find_or_skip({std::string(RGBDGMM_SHARED_DATA) + "/opencv-samples/vtest.avi",
-                                                 "/usr/share/doc/opencv-doc/examples/data/vtest.avi"},
-                                                "vtest.avi (apt-get install opencv-doc)");
+    const std::string path = mog2::vtest_or_skip();
+    if (path.empty()) return;
     cv::VideoCapture video(path);
     REQUIRE(video.isOpened());
     const int frames = mog2::require_identical<Colour>([&](cv::Mat& f) { return video.read(f); }, true, 200, "vtest.avi");

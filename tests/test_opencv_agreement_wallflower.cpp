@@ -1,6 +1,6 @@
 // The colour mixture against cv::BackgroundSubtractorMOG2 on a second real
 // clip, Wallflower's WavingTrees (287 frames; the workplace's shared data
-// only): identical masks and background images. SKIPs (exit 77) when absent.
+// only): identical masks and background images. SKIPs when absent.
 #include "mog2_agreement.hpp"
 
 #include <opencv2/imgcodecs.hpp>
@@ -8,7 +8,7 @@
 TEST_CASE("identical to cv::BackgroundSubtractorMOG2 on Wallflower WavingTrees, shadows on and off")
 {
     const std::string dir = std::string(RGBDGMM_SHARED_DATA) + "/wallflower/WavingTrees/rgb/";
-    mog2::find_or_skip({dir + "b00000.bmp"}, "the Wallflower WavingTrees clip");
+    if (mog2::find_or_skip({dir + "b00000.bmp"}, "the Wallflower WavingTrees clip").empty()) return;
     for (bool shadows : {true, false}) {
         int i = 0;
         const int frames = mog2::require_identical(

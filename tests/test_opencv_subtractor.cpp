@@ -2,7 +2,7 @@
 // against cv::BackgroundSubtractorMOG2 on vtest.avi on every backend built
 // (masks and background images), its parameters and files against OpenCV's,
 // its saved models, its refusals; BackgroundSubtractorRGBD against the
-// Segmenter of the same policy. Exits 77 (SKIP) without vtest.avi.
+// Segmenter of the same policy. Only the cases that read vtest.avi SKIP without it.
 #include "cross_check.hpp"
 #include "mog2_agreement.hpp"
 
@@ -19,13 +19,6 @@ namespace {
 
 using Configure = std::function<void(cv::BackgroundSubtractorMOG2&)>;
 
-std::string vtest_path()
-{
-    return mog2::find_or_skip({std::string(RGBDGMM_SHARED_DATA) + "/opencv-samples/vtest.avi",
-                               "/usr/share/doc/opencv-doc/examples/data/vtest.avi"},
-                              "vtest.avi (apt-get install opencv-doc)");
-}
-
 std::vector<std::string> built() { return rgbdgmm::backend_names<rgbdgmm::BuiltBackends>(); }
 
 void require_same(const cv::Mat& ours, const cv::Mat& theirs, const std::string& what)
@@ -40,7 +33,9 @@ void require_same(const cv::Mat& ours, const cv::Mat& theirs, const std::string&
 void agree_on_vtest(const char* name, const Configure& configure, int frames, double learning_rate = -1,
                     bool grey = false)
 {
-    cv::VideoCapture video(vtest_path());
+    const std::string clip = mog2::vtest_or_skip();
+    if (clip.empty()) return;
+    cv::VideoCapture video(clip);
     REQUIRE(video.isOpened());
     cv::Ptr<cv::BackgroundSubtractorMOG2> theirs = cv::createBackgroundSubtractorMOG2();
     configure(*theirs);

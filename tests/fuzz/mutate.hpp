@@ -59,8 +59,13 @@ inline void mutate_bytes(Bytes& b, Random& r)
     const std::size_t at = b.empty() ? 0 : r.below(b.size());
     switch (r.below(b.empty() ? 1 : 9)) {
     case 0: {  // insert 1..16 random bytes
-        Bytes extra(1 + r.below(16));
-        for (auto& x : extra) x = static_cast<unsigned char>(r.next());
+        // Appended one by one: a loop over a vector of 1..16 bytes is
+        // vectorised 32 bytes wide at -march=native, and GCC 12 then warns of
+        // a write past its end (-Wstringop-overflow) that never happens.
+        const std::size_t n = 1 + r.below(16);
+        Bytes extra;
+        extra.reserve(n);
+        while (extra.size() < n) extra.push_back(static_cast<unsigned char>(r.next()));
         b.insert(b.begin() + static_cast<std::ptrdiff_t>(at), extra.begin(), extra.end());
         break;
     }
