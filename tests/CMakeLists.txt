@@ -71,6 +71,9 @@ add_test(NAME require_opencl COMMAND ${CMAKE_COMMAND} -DRGBDGMM_SOURCE=${PROJECT
 # .ci/setup without root or sudo stops with a clear message (tests/ci_setup_without_sudo.sh).
 add_test(NAME ci_setup_without_sudo COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ci_setup_without_sudo.sh
     ${PROJECT_SOURCE_DIR}/.ci/setup ${CMAKE_CURRENT_BINARY_DIR}/ci_setup_without_sudo)
+# .ci/run fails, naming the step, when any step fails or a test skips (tests/ci_run_fails.sh).
+add_test(NAME ci_run_fails COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ci_run_fails.sh
+    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/ci_run_fails)
 # The cross-checks' comparator reports one flipped bit, where it is.
 rgbdgmm_add_test(comparator test_comparator.cpp)
 if(TARGET rgbdgmm::opencl)

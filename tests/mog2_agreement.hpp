@@ -28,26 +28,8 @@ namespace mog2 {
 
 inline bool exists(const std::string& path) { return std::ifstream(path).good(); }
 
-/// The first of `paths` that exists; none: reports the case as skipped,
-/// naming what was looked for, and returns "" (the caller returns).
-inline std::string find_or_skip(const std::vector<std::string>& paths, const char* what)
-{
-    for (const std::string& p : paths)
-        if (exists(p)) return p;
-    std::string tried;
-    for (const std::string& p : paths) tried += "\n  " + p;
-    rgbdgmm_test::skip(std::string(what) + " not found; looked for:" + tried);
-    return {};
-}
-
-/// OpenCV's sample clip: beside the project (../shared/data) or where
-/// Debian's opencv-doc installs it; "" (the case skipped) without either.
-inline std::string vtest_or_skip()
-{
-    return find_or_skip({std::string(RGBDGMM_SHARED_DATA) + "/opencv-samples/vtest.avi",
-                         "/usr/share/doc/opencv-doc/examples/data/vtest.avi"},
-                        "vtest.avi (apt-get install opencv-doc)");
-}
+using rgbdgmm_test::find_or_skip;
+using rgbdgmm_test::vtest_or_skip;
 
 /// Where the first mismatch of two same-sized images lies, or "" if none.
 inline std::string first_difference(const cv::Mat& ours, const cv::Mat& theirs)

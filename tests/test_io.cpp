@@ -5,6 +5,8 @@
 
 #include <rgbdgmm/io/io.hpp>
 
+#include "skip.hpp"
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
@@ -561,15 +563,11 @@ TEST_CASE("masks: bin%06d.png with the input's frame numbers")
 // ---------------------------------------------------------------------------
 // Real data beside the project (skipped, saying so, when absent)
 // ---------------------------------------------------------------------------
-#ifndef RGBDGMM_SHARED_DATA
-#define RGBDGMM_SHARED_DATA "../shared/data"
-#endif
-
 TEST_CASE("real data: Wallflower WavingTrees opens as a folder with one ground-truth frame")
 {
     const fs::path root = fs::path(RGBDGMM_SHARED_DATA) / "wallflower" / "WavingTrees";
     if (!fs::is_directory(root)) {
-        MESSAGE("skipped: no Wallflower data at ", root.string());
+        rgbdgmm_test::skip("no Wallflower data at " + root.string());
         return;
     }
     auto s = io::open_sequence(root);
@@ -595,11 +593,8 @@ TEST_CASE("real data: Wallflower WavingTrees opens as a folder with one ground-t
 
 TEST_CASE("real data: OpenCV's vtest.avi opens as a video")
 {
-    const fs::path file = fs::path(RGBDGMM_SHARED_DATA) / "opencv-samples" / "vtest.avi";
-    if (!fs::is_regular_file(file)) {
-        MESSAGE("skipped: no video at ", file.string());
-        return;
-    }
+    const std::string file = rgbdgmm_test::vtest_or_skip();
+    if (file.empty()) return;
     auto s = io::open_sequence(file);
     CHECK(s->kind() == "video");
     CHECK(s->frame_count() == 795);

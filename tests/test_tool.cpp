@@ -28,6 +28,7 @@
 #error "RGBDGMM_TOOL must name the built rgbdgmm program"
 #endif
 
+#include "skip.hpp"
 #include "test_files.hpp"
 
 namespace fs = std::filesystem;
@@ -223,7 +224,7 @@ TEST_CASE("tool: segment --no-write times in memory and writes no masks; other b
     // Only the tool's own "not built" answer excuses a failure: a built
     // backend that fails is an error.
     if (th.status == 2 && th.err.find("not built into this tool") != std::string::npos) {
-        MESSAGE("threaded backend not built: " << th.err);
+        rgbdgmm_test::skip("threaded backend not built into the tool: " + th.err);
         return;
     }
     INFO(th.err);
@@ -378,7 +379,7 @@ TEST_CASE("tool: a colour-only video is segmented as rgb, numbered from 0; depth
 TEST_CASE("tool: demo with a built backend that cannot start fails and says so")
 {
     if (!tool_has_backend("opencl")) {
-        MESSAGE("the tool has no OpenCL backend: nothing to make fail");
+        rgbdgmm_test::skip("the tool has no OpenCL backend: nothing to make fail");
         return;
     }
     const fs::path out = scratch() / "demo_no_device";
@@ -416,7 +417,7 @@ TEST_CASE("tool: a --dump-state that fails to write loses neither timing nor met
 {
     const fs::path full("/dev/full");
     if (!fs::exists(full)) {
-        MESSAGE("no /dev/full here: cannot simulate a full disk");
+        rgbdgmm_test::skip("no /dev/full here: cannot simulate a full disk");
         return;
     }
     // save_state writes <state>.partial and renames it: a link from there to

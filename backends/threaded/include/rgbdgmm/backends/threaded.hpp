@@ -183,17 +183,22 @@ private:
     std::atomic<int> next_{0};
 };
 
+/// ThreadedBackend::Options. Declared outside the tag: a nested struct with
+/// default member initialisers cannot be the default argument `= {}` of a
+/// constructor inside the same enclosing class (clang refuses it).
+struct Options {
+    /// Worker threads including the caller; 0 = std::thread::hardware_concurrency().
+    int threads = 0;
+    /// Bands per thread (handed out dynamically, which evens out uneven rows).
+    int bands_per_thread = 4;
+};
+
 }  // namespace threaded
 
 /// Backend tag: worker threads on row bands, running the scalar stage functions.
 struct ThreadedBackend {
     static constexpr const char* name = "threaded";
-    struct Options {
-        /// Worker threads including the caller; 0 = std::thread::hardware_concurrency().
-        int threads = 0;
-        /// Bands per thread (handed out dynamically, which evens out uneven rows).
-        int bands_per_thread = 4;
-    };
+    using Options = threaded::Options;
 
     template <class P>
     class Engine {
