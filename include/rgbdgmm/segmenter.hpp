@@ -20,6 +20,12 @@
 // Any error - a frame of the wrong size or type, a null or empty frame, an
 // impossible stride, a bad parameter or state - throws std::invalid_argument
 // saying what was wrong and what was expected, before the model is touched.
+//
+// Threads: one segmenter takes one call at a time. A call that touches the
+// model or the result while another call of the same segmenter runs throws
+// std::logic_error (exclusive_use.hpp); the plain getters (width(), params(),
+// frames_seen(), result()) are not checked and must not race with a call.
+// Distinct segmenters are independent, on any threads.
 #pragma once
 
 #include <cstdint>
@@ -35,6 +41,7 @@
 #include "calibration.hpp"
 #include "depth.hpp"
 #include "engine_contract.hpp"
+#include "exclusive_use.hpp"
 #include "frame.hpp"
 #include "kernel/mixture.h"
 #include "kernel/pixel.h"
@@ -160,6 +167,7 @@ public:
     const Result& receive()
     {
         static_assert(detail::has_pipeline<Engine>::value, "rgbdgmm::Segmenter::receive: this backend has no pipeline");
+        const auto held = in_use_.enter("Segmenter", "receive");
         if (engine_.in_flight() == 0) throw std::logic_error("rgbdgmm: receive() with no frame in flight");
         engine_.receive(result_);
         return result_;
@@ -190,6 +198,7 @@ public:
     Plane<std::uint8_t> background_colour() const
     {
         static_assert(P::has_colour, "rgbdgmm::Segmenter::background_colour: this policy has no colour stream");
+        const auto held = in_use_.enter("Segmenter", "background_colour");
         constexpr int channels = P::colour_layout::channels;
         const MixtureState& m = engine_.state().colour;
         Plane<std::uint8_t> out(m.width, m.height, channels);
@@ -207,6 +216,7 @@ public:
     Plane<std::uint16_t> background_depth() const
     {
         static_assert(P::depth_mixture, "rgbdgmm::Segmenter::background_depth: this policy has no depth mixture");
+        const auto held = in_use_.enter("Segmenter", "background_depth");
         const MixtureState& m = engine_.state().depth;
         Plane<std::uint16_t> out(m.width, m.height);
         float value;
@@ -221,13 +231,14 @@ public:
     /// Forget everything learned: the next frame starts a new model.
     void reset()
     {
-        engine_.clear();
-        frames_seen_ = 0;
+        const auto held = in_use_.enter("Segmenter", "reset");
+        clear_model();
     }
 
     /// A copy of the model (from the device, for device backends).
     State state() const
     {
+        const auto held = in_use_.enter("Segmenter", "state");
         State s = engine_.state();
         s.frames_seen = frames_seen_;
         s.policy = state_policy<P>();
@@ -239,6 +250,7 @@ public:
     /// shape or policy or one state_problem() refuses.
     void set_state(const State& s)
     {
+        const auto held = in_use_.enter("Segmenter", "set_state");
         const State expected = registers_foreground()
                                    ? State::for_policy<P>(width_, height_, depth_width_, depth_height_)
                                    : State::for_policy<P>(width_, height_, width_, height_);
@@ -257,7 +269,11 @@ public:
 
     const Params& params() const { return params_; }
     /// New parameters apply from the next frame; the model is kept.
-    void set_params(const Params& p) { params_ = checked(p); }
+    void set_params(const Params& p)
+    {
+        const auto held = in_use_.enter("Segmenter", "set_params");
+        params_ = checked(p);
+    }
 
     int width() const { return width_; }
     int height() const { return height_; }
@@ -343,6 +359,12 @@ private:
         result_.fused_mask = Plane<std::uint8_t>(width_, height_);
     }
 
+    void clear_model()
+    {
+        engine_.clear();
+        frames_seen_ = 0;
+    }
+
     /// Checks a frame and derives its constants; nothing is touched before
     /// every check has passed.
     FrameParams prepare(const FrameInputs& in, double learning_rate)
@@ -350,13 +372,14 @@ private:
         if constexpr (P::has_colour) check_view(in.colour, P::colour_layout::format, width_, height_, "colour");
         if constexpr (P::has_depth) check_view(in.depth, P::depth_layout::format, depth_width_, depth_height_, "depth");
         validate_learning_rate(learning_rate);
-        if (learning_rate == 1.0) reset();  // MOG2: a rate of 1 restarts the model from this frame
+        if (learning_rate == 1.0) clear_model();  // MOG2: a rate of 1 restarts the model from this frame
         return derive_frame_params(params_, learning_rate, frames_seen_ + 1);
     }
 
     std::uint64_t enqueue(const FrameInputs& in, double learning_rate)
     {
         static_assert(detail::has_pipeline<Engine>::value, "rgbdgmm::Segmenter::submit: this backend has no pipeline");
+        const auto held = in_use_.enter("Segmenter", "submit");
         if (registration_)
             throw std::invalid_argument("rgbdgmm: submit(): pipelined frames share one grid; use apply() with a calibration");
         if (engine_.full())
@@ -369,6 +392,7 @@ private:
 
     const Result& run(const FrameInputs& in, double learning_rate)
     {
+        const auto held = in_use_.enter("Segmenter", "apply");
         if (in_flight() != 0)
             throw std::logic_error("rgbdgmm: apply() while submitted frames are in flight; receive() them first");
         const FrameParams fp = prepare(in, learning_rate);
@@ -426,6 +450,7 @@ private:
     Engine engine_;
     Result result_;
     std::uint64_t frames_seen_ = 0;
+    detail::ExclusiveUse in_use_;                 ///< one call at a time (exclusive_use.hpp)
     std::vector<float> depth_mm_;                 ///< the depth frame as float mm, for registration
     std::vector<float> registered_mm_;            ///< raw_depth order: registered depth, float mm
     std::vector<layout_element_t<typename P::depth_layout>> registered_depth_;  ///< ... in the policy's depth layout

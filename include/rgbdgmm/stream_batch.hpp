@@ -19,7 +19,8 @@
 // colour grid (registered, or the same camera); a Calibration per stream is
 // the Segmenter's. Every view is checked before anything is copied or
 // learned; an error throws std::invalid_argument naming the stream, the
-// model untouched.
+// model untouched. Threads: one call at a time, as Segmenter (a concurrent
+// call throws std::logic_error; exclusive_use.hpp).
 #pragma once
 
 #include <algorithm>
@@ -63,6 +64,7 @@ public:
     {
         static_assert(P::has_colour && P::has_depth,
                       "rgbdgmm::StreamBatch::apply(colour, depth): this policy has one stream per camera; call apply(frames)");
+        const auto held = in_use_.enter("StreamBatch", "apply");
         check<typename P::colour_layout>(colour, colour_what_);
         check<typename P::depth_layout>(depth, depth_what_);
         stack<typename P::colour_layout>(colour, colour_);
@@ -77,6 +79,7 @@ public:
     {
         static_assert(!(P::has_colour && P::has_depth),
                       "rgbdgmm::StreamBatch::apply(frames): this policy takes colour and depth frames");
+        const auto held = in_use_.enter("StreamBatch", "apply");
         using Layout = std::conditional_t<P::has_colour, typename P::colour_layout, typename P::depth_layout>;
         std::vector<std::uint8_t>& into = P::has_colour ? colour_ : depth_;
         check<Layout>(frames, P::has_colour ? colour_what_ : depth_what_);
@@ -108,6 +111,7 @@ public:
     /// Stream s's model, as Segmenter::state() of its own would give it.
     State state(int s) const
     {
+        const auto held = in_use_.enter("StreamBatch", "state");
         const State all = seg_.state();
         State one = single_shape();
         one.frames_seen = all.frames_seen;
@@ -119,6 +123,7 @@ public:
     /// (the streams advance together); the others keep theirs.
     void set_state(int s, const State& one)
     {
+        const auto held = in_use_.enter("StreamBatch", "set_state");
         const int index = stream_index(s);
         State all = seg_.state();
         check_stream_state(one, all, seg_.frames_seen(), "the batch's streams", "set_state: the state");
@@ -131,6 +136,7 @@ public:
     /// same number of frames, which the batch then has seen too.
     void set_states(const std::vector<State>& states)
     {
+        const auto held = in_use_.enter("StreamBatch", "set_states");
         if (states.size() != static_cast<std::size_t>(streams_))
             throw std::invalid_argument("rgbdgmm: StreamBatch::set_states: " + std::to_string(states.size()) +
                                         " states; expected one per stream, " + std::to_string(streams_));
@@ -250,6 +256,7 @@ private:
     int streams_;
     int width_;
     int height_;
+    detail::ExclusiveUse in_use_;  ///< one call at a time (exclusive_use.hpp)
     std::vector<std::uint8_t> colour_;  ///< every stream's colour frame, stacked
     std::vector<std::uint8_t> depth_;   ///< ... and depth frame
     std::vector<std::string> colour_what_, depth_what_;  ///< "colour (stream s)": error messages without a per-frame string
