@@ -2,7 +2,8 @@
 // of the code under test (hand-computed pixels, a plane's predictable shift),
 // occlusion resolved identically whatever the processing order, dropped
 // samples, the identity mapping, crack fill, the distortion round trip, the
-// passes on any cut into row bands, and the cost of a 640x480 frame.
+// passes on any cut into row bands (what a frame costs: bench_backends'
+// host_registration rows).
 #include <doctest/doctest.h>
 
 #include <rgbdgmm/calibration.hpp>
@@ -10,7 +11,6 @@
 #include <rgbdgmm/registration.hpp>
 
 #include <algorithm>
-#include <ctime>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -600,10 +600,10 @@ TEST_CASE("the rounding to a pixel")
     CHECK(rgbdgmm_reg_round_pixel(-std::numeric_limits<float>::infinity(), 10) == -1);
 }
 
-TEST_CASE("Kinect v1 default: a room registers, and what a frame costs")
+TEST_CASE("Kinect v1 default: a room registers")
 {
     const Calibration k = rgbdgmm::kinect_v1_calibration();
-    Registration r(k), rd(k);
+    Registration r(k);
     const Frame f = room(640, 480, 5);
     Out o = run(r, f);
     int valid_in = 0, valid_out = 0;
@@ -616,25 +616,9 @@ TEST_CASE("Kinect v1 default: a room registers, and what a frame costs")
     // The kernel passes agree with the reference on a real calibration too.
     CHECK(same_bytes(run_kernels(r, f, shuffled(r.depth_pixels(), 9), iota(r.colour_pixels()), true), o));
 
-    // Process CPU time per frame, best of 5 rounds of 10 frames (the
-    // project's machines are shared, so wall time is noisy).
-    auto best_ms = [](auto&& work) {
-        double best = 1e30;
-        for (int round = 0; round < 5; ++round) {
-            const std::clock_t t0 = std::clock();
-            for (int n = 0; n < 10; ++n) work();
-            best = std::min(best, 1000.0 * double(std::clock() - t0) / CLOCKS_PER_SEC / 10.0);
-        }
-        return best;
-    };
-    std::vector<float> dd(r.colour_pixels());
-    const double ms_full = best_ms([&] {
-        r.run(f.depth.data(), f.label.data(), f.margin.data(), o.depth.data(), o.label.data(), o.margin.data());
-    });
-    const double ms_depth = best_ms([&] { rd.register_depth(f.depth.data(), dd.data()); });
-    MESSAGE("registration 640x480, Kinect v1, crack fill on, 1 thread: run() " << ms_full
-                                                                                << " ms/frame, register_depth() "
-                                                                                << ms_depth << " ms/frame");
+    // What a frame costs is bench/'s: bench_backends' host_registration/run
+    // and host_registration/register_depth rows (640x480, Kinect v1, crack
+    // fill on, one thread).
 }
 
 TEST_CASE("the passes on any cut into bands give the reference's bytes")
