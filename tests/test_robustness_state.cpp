@@ -137,7 +137,7 @@ std::string load_error(const std::vector<unsigned char>& b)
 
 /// A rule that does not declare its counter range.
 struct NoLimit {
-    static constexpr const char* name = "nolimit";
+    [[maybe_unused]] static constexpr const char* name = "nolimit";  // every rule has one; unread here
     static int fuse(const rgbdgmm_fusion_input* in, rgbdgmm_fusion_state*) { return in->colour; }
 };
 
