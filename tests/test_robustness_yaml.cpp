@@ -2,7 +2,8 @@
 // --params file, calibration files) are checked as written. OpenCV keeps
 // integers as int and wraps wider literals silently (history: 4294967796
 // reads as 500), so the readers find such literals in the text first; a real
-// where an integer belongs is range-checked before it becomes an int.
+// where an integer belongs is range-checked before it becomes an int. Also
+// what is not a file (a folder, a device), an empty file and a key given twice.
 #include <doctest/doctest.h>
 
 #include <rgbdgmm/opencv/calibration.hpp>
@@ -10,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
 
 #include "params_file.hpp"
@@ -149,4 +151,88 @@ TEST_CASE("texts OpenCV's parser cannot read safely are refused before it sees t
     CHECK(contains(e, "contains a NUL byte"));
     e = params_error("<?xml version=", ".xml");
     CHECK(contains(e, "ends right after '='"));
+}
+
+TEST_CASE("params and calibration files: a folder or a device is not a regular file, a missing one no such file")
+{
+    const std::string dir = scratch("a_folder");
+    std::filesystem::create_directories(dir);
+    const auto params_msg = [](const std::string& p) {
+        try {
+            rgbdgmm_tool::read_params_file(p);
+        } catch (const std::exception& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    const auto calibration_msg = [](const std::string& p) {
+        try {
+            rgbdgmm::read_calibration(p);
+        } catch (const std::runtime_error& e) {
+            return std::string(e.what());
+        }
+        return std::string("no runtime_error");
+    };
+    for (const auto& read : {std::function<std::string(const std::string&)>(params_msg),
+                             std::function<std::string(const std::string&)>(calibration_msg)}) {
+        std::string e = read(dir);
+        INFO(e);
+        CHECK(contains(e, dir + "' is not a regular file (a folder)"));
+        CHECK_FALSE(contains(e, "no such file"));
+        if (std::filesystem::is_character_file("/dev/null")) {
+            e = read("/dev/null");
+            CHECK(contains(e, "/dev/null' is not a regular file (a character device)"));
+        }
+        e = read(scratch("absent.yml"));
+        CHECK(contains(e, "no such file"));
+        e = read("");
+        CHECK(contains(e, "an empty path"));
+    }
+    std::filesystem::remove(dir);
+}
+
+TEST_CASE("params and calibration files: an empty file is refused as empty, not with OpenCV's assertion")
+{
+    const auto calibration = [](const std::string& p) { rgbdgmm::read_calibration(p); };
+    for (const char* text : {"", "\n  \n", "# nothing here\n", "%YAML:1.0\n---\n", "%YAML:1.0\n---\n# only a comment\n"}) {
+        INFO("text: '" << text << "'");
+        std::string e = error_for("empty.yml", text, calibration);
+        CHECK(contains(e, "is empty"));
+        CHECK(contains(e, "expected depth_unit_mm, depth, colour, rotation and translation"));
+        CHECK_FALSE(contains(e, "Assertion"));
+        e = params_error(text);
+        CHECK(contains(e, "is empty"));
+        CHECK(contains(e, "learningRate, augmentedDepthScale, colour, depth"));
+        CHECK_FALSE(contains(e, "Assertion"));
+    }
+    for (const char* ext : {".json", ".xml"}) {
+        CHECK(contains(params_error("", ext), "is empty"));
+        CHECK(contains(error_for(std::string("empty") + ext, "", calibration), "is empty"));
+    }
+}
+
+TEST_CASE("params and calibration files: a key given twice is refused, naming it")
+{
+    std::string e = params_error("%YAML:1.0\n---\nlearningRate: 0.1\nlearningRate: 0.2\n");
+    CHECK(contains(e, "learningRate is given twice"));
+    e = params_error("%YAML:1.0\n---\ncolour:\n   history: 100\n   varMin: 2\n   history: 200\n");
+    CHECK(contains(e, "colour.history is given twice"));
+    e = params_error("%YAML:1.0\n---\ndepth:\n   varMax: 900\ndepth:\n   varMax: 800\n");
+    CHECK(contains(e, "depth is given twice"));
+    e = params_error("%YAML:1.0\n---\ncolour:\n   history: 100\ncolor:\n   history: 200\n");
+    CHECK(contains(e, "both colour and color"));
+    e = params_error("{\"colour\": {\"varInit\": 10, \"varInit\": 11}}", ".json");
+    CHECK(contains(e, "colour.varInit is given twice"));
+
+    const auto calibration = [](const std::string& p) { rgbdgmm::read_calibration(p); };
+    std::string good = rgbdgmm::calibration_yaml(rgbdgmm::kinect_v1_calibration());
+    REQUIRE(error_for("good.yml", good, calibration).empty());
+    e = error_for("dup_top.yml", good + "depth_unit_mm: 10.\n", calibration);
+    CHECK(contains(e, "'depth_unit_mm' is given twice"));
+    std::string twice_fx = good;
+    const std::size_t fx = twice_fx.find("   fx:");
+    REQUIRE(fx != std::string::npos);
+    twice_fx.insert(fx, "   fx: 1.\n");
+    e = error_for("dup_fx.yml", twice_fx, calibration);
+    CHECK(contains(e, "'depth.fx' is given twice"));
 }

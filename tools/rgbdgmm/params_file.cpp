@@ -3,6 +3,7 @@
 #include "cli.hpp"
 
 #include <rgbdgmm/eval/metrics.hpp>
+#include <rgbdgmm/file_check.hpp>
 #include <rgbdgmm/opencv/calibration.hpp>
 
 #include <opencv2/core.hpp>
@@ -94,9 +95,17 @@ void read_mixture(const cv::FileNode& node, const std::string& path, const std::
 
 rgbdgmm::Params read_params_file(const std::string& path)
 {
+    const std::string in = "--params '" + path + "'";
+    const std::string problem = rgbdgmm::detail::input_file_problem(path);
+    if (!problem.empty()) throw UsageError(in + " " + problem);
+    // An empty file is a mistake more likely than a wish for the defaults.
+    const std::string empty =
+        in + " is empty; expected a mapping of some of learningRate, augmentedDepthScale, colour, depth "
+             "(see 'rgbdgmm params')";
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) bad(path, "no such file");
+    const bool no_bytes = std::filesystem::file_size(path, ec) == 0 && !ec;
     const std::string text = rgbdgmm::detail::file_text(path);
+    if (no_bytes || (!text.empty() && rgbdgmm::detail::filestorage_text_is_blank(text))) throw UsageError(empty);
     const std::string hazard = rgbdgmm::detail::filestorage_hazard(text);
     if (!hazard.empty()) bad(path, hazard);
     if (const auto wrapped = rgbdgmm::detail::misread_integer(text)) {
@@ -108,7 +117,12 @@ rgbdgmm::Params read_params_file(const std::string& path)
         cv::FileStorage fs(path, cv::FileStorage::READ);
         if (!fs.isOpened()) bad(path, "cannot be read as a YAML/JSON/XML cv::FileStorage file");
         const cv::FileNode root = fs.root();
+        if (root.isNone() || (root.isMap() && root.size() == 0)) throw UsageError(empty);
         if (!root.isMap()) bad(path, "the top level must be a mapping (see 'rgbdgmm params')");
+        const std::string twice = rgbdgmm::detail::repeated_key(root);
+        if (!twice.empty()) bad(path, twice + " is given twice");
+        if (!root["colour"].empty() && !root["color"].empty())
+            bad(path, "both colour and color are given (two names of one mapping); expected one of them");
         for (cv::FileNodeIterator it = root.begin(); it != root.end(); ++it) {
             const cv::FileNode n = *it;
             const std::string name = n.name();

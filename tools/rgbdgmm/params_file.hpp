@@ -23,8 +23,9 @@
 //     varInit: 400
 //     ...
 //
-// Unknown keys, values of the wrong type and values rgbdgmm::validate rejects
-// are errors naming the key.
+// Unknown keys, keys given twice, values of the wrong type and values
+// rgbdgmm::validate rejects are errors naming the key; so are an empty file
+// and a path that is not a regular file (a folder, a device).
 #pragma once
 
 #include <rgbdgmm/params.hpp>

@@ -27,24 +27,30 @@
 //      dt: d
 //      data: [ tx, ty, tz ]
 //
-// Errors: std::runtime_error for a file that cannot be opened or parsed, a
-// missing field, a field of the wrong type/shape, or an integer literal that
-// cv::FileStorage would misread (see misread_integer); std::invalid_argument
-// for well-formed values that fail rgbdgmm::validate (say a negative focal
-// length). Every message names the file and the field.
+// Errors: std::runtime_error for a path that is not a regular file (a folder,
+// a device: "... is not a regular file (a folder)"), a file that cannot be
+// opened or parsed, an empty one, a key given twice, a missing field, a field
+// of the wrong type/shape, or an integer literal that cv::FileStorage would
+// misread (see misread_integer); std::invalid_argument for well-formed values
+// that fail rgbdgmm::validate (say a negative focal length). Every message
+// names the file and the field.
 #pragma once
 
 #include <rgbdgmm/calibration.hpp>
+#include <rgbdgmm/file_check.hpp>
 
 #include <opencv2/core.hpp>
 
+#include <algorithm>
 #include <cctype>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace rgbdgmm {
 
@@ -177,6 +183,52 @@ inline std::string file_text(const std::string& path)
     return os.str();
 }
 
+/// Whether a cv::FileStorage text holds nothing: only blank lines, '#'
+/// comments, a "%YAML" directive and document markers. OpenCV answers such a
+/// file with an assertion ("buf") or "Input file is invalid".
+inline bool filestorage_text_is_blank(const std::string& text)
+{
+    std::size_t start = 0;
+    while (start < text.size()) {
+        std::size_t end = text.find('\n', start);
+        if (end == std::string::npos) end = text.size();
+        const std::size_t a = text.find_first_not_of(" \t\r", start);
+        if (a < end) {
+            const std::size_t b = text.find_last_not_of(" \t\r", end - 1);
+            const std::string line = text.substr(a, b - a + 1);
+            if (line[0] != '#' && line.compare(0, 5, "%YAML") != 0 && line != "---" && line != "...") return false;
+        }
+        start = end + 1;
+    }
+    return true;
+}
+
+/// The first key of a mapping (at any depth) that appears twice in it, as a
+/// dotted path ("depth.fx"; "rotation.data[2].x" inside lists), or "".
+/// cv::FileStorage keeps both and looks up the first, so a file that says
+/// two things about one key would be read silently as one of them.
+inline std::string repeated_key(const cv::FileNode& node, const std::string& where = "")
+{
+    if (!node.isMap() && !node.isSeq()) return "";
+    std::vector<std::string> seen;
+    std::size_t index = 0;
+    for (cv::FileNodeIterator it = node.begin(); it != node.end(); ++it, ++index) {
+        const cv::FileNode n = *it;
+        std::string at;
+        if (node.isMap()) {
+            const std::string name = n.name();
+            at = where.empty() ? name : where + "." + name;
+            if (std::find(seen.begin(), seen.end(), name) != seen.end()) return at;
+            seen.push_back(name);
+        } else {
+            at = where + "[" + std::to_string(index) + "]";
+        }
+        const std::string inner = repeated_key(n, at);
+        if (!inner.empty()) return inner;
+    }
+    return "";
+}
+
 struct YamlReader {
     const std::string& path;
 
@@ -277,7 +329,15 @@ inline void write_intrinsics(cv::FileStorage& fs, const char* name, const Intrin
 /// same layout) and validates it. See the header comment for the errors.
 inline Calibration read_calibration(const std::string& path)
 {
+    const std::string in = "rgbdgmm: calibration file '" + path + "'";
+    const char* expected = "expected depth_unit_mm, depth, colour, rotation and translation";
+    const std::string problem = detail::input_file_problem(path);
+    if (!problem.empty()) throw std::runtime_error(in + " " + problem);
+    std::error_code size_ec;  // also a compressed file, whose text only OpenCV reads
+    const bool no_bytes = std::filesystem::file_size(path, size_ec) == 0 && !size_ec;
     const std::string text = detail::file_text(path);
+    if (no_bytes || (!text.empty() && detail::filestorage_text_is_blank(text)))
+        throw std::runtime_error(in + " is empty; " + expected);
     const std::string hazard = detail::filestorage_hazard(text);
     if (!hazard.empty()) throw std::runtime_error("rgbdgmm: calibration file '" + path + "' " + hazard);
     if (const std::optional<detail::MisreadInteger> bad = detail::misread_integer(text)) {
@@ -294,7 +354,13 @@ inline Calibration read_calibration(const std::string& path)
     }
     const detail::YamlReader r{path};
     const cv::FileNode root = fs.root();
-    if (!root.isMap()) throw std::runtime_error("rgbdgmm: calibration file '" + path + "' has no top-level mapping");
+    if (root.isNone() || (root.isMap() && root.size() == 0)) throw std::runtime_error(in + " is empty; " + expected);
+    if (!root.isMap()) throw std::runtime_error(in + " has no top-level mapping; " + expected);
+    const std::string twice = detail::repeated_key(root);
+    if (!twice.empty()) throw std::runtime_error(in + ": key '" + twice + "' is given twice");
+    const auto given = [&](const char* key) { return !root[key].empty() && !root[key].isNone(); };
+    if (given("colour") && given("color"))
+        throw std::runtime_error(in + ": both colour and color are given; expected one of them");
 
     Calibration c;
     c.depth = r.intrinsics(r.require(root, "", "depth"), "depth");
