@@ -24,6 +24,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <sstream>
 #include <thread>
 #include <string>
@@ -145,6 +146,34 @@ const fs::path& sequence()
     return dir;
 }
 
+/// The fusion rules' sequence: frames 0..5 of `ordinary` (the empty room),
+/// then 104..115, where a walker crosses and both ceiling lights go off at
+/// 110. Colour then sees a changed room that depth does not, so every rule
+/// fuses other masks, and 3 mixtures give other masks than 5 (the test
+/// checks both; the first 16 frames alone give veto's masks for chroma's).
+constexpr int rule_frames = 18;
+
+const fs::path& rules_sequence()
+{
+    static const fs::path dir = [] {
+        const fs::path d = scratch() / "seq_rules";
+        rgbdgmm::synth::SceneConfig cfg;
+        cfg.preset = "ordinary";
+        cfg.width = width;
+        cfg.height = height;
+        cfg.registered = true;
+        const rgbdgmm::synth::Scene scene(cfg);
+        rgbdgmm::io::SbmWriter writer(d);
+        for (int n = 0; n < rule_frames; ++n) {
+            const rgbdgmm::synth::SyntheticFrame f = scene.render(n < 6 ? n : 104 + (n - 6));
+            const rgbdgmm::io::SyntheticMats m = rgbdgmm::io::to_mats(f);
+            writer.write(n + 1, m.colour, m.depth);
+        }
+        return d;
+    }();
+    return dir;
+}
+
 /// A path as a pipeline description names it: the shell and gst_parse_launch
 /// both take it bare, so it must hold no blank or quote (the scratch folder's do not).
 std::string q(const fs::path& p)
@@ -211,10 +240,10 @@ void check_same_masks(const fs::path& expected, const fs::path& got, int first =
     CHECK(!fs::exists(got / after));
 }
 
-/// Whether some mask of `a` differs from the same-numbered mask of `b`.
-bool masks_differ(const fs::path& a, const fs::path& b)
+/// Whether some mask of `a` differs from the same-numbered mask of `b` (masks 1..count).
+bool masks_differ(const fs::path& a, const fs::path& b, int count = frames)
 {
-    for (int n = 1; n <= frames; ++n) {
+    for (int n = 1; n <= count; ++n) {
         char name[32];
         std::snprintf(name, sizeof name, "bin%06d.png", n);
         const cv::Mat ma = cv::imread((a / name).string(), cv::IMREAD_UNCHANGED);
@@ -326,7 +355,8 @@ TEST_CASE("gstreamer: rgbdgmmsegment gives the tool's masks on every backend")
     }
 }
 
-TEST_CASE("gstreamer: rgbdgmmrgbd gives the tool's fused masks, default fusion on every backend, every rule on scalar")
+TEST_CASE("gstreamer: rgbdgmmrgbd gives the tool's fused masks, default fusion on every backend, every rule and "
+          "mixture count on scalar")
 {
     for (const std::string& backend : backends()) {
         CAPTURE(backend);
@@ -336,18 +366,37 @@ TEST_CASE("gstreamer: rgbdgmmrgbd gives the tool's fused masks, default fusion o
         REQUIRE(r.status == 0);
         check_same_masks(tool_masks(sequence(), backend, "fused"), out);
     }
+    // Each rule with 3 and with 5 mixtures against the tool, on frames where
+    // they all differ: an element that ignored fusion= or mixtures= fails.
+    std::map<std::string, fs::path> got;  // "rule/M" -> the element's masks
+    for (const int mixtures : {3, 5}) {
+        for (const std::string& rule : fusion_rules) {
+            const std::string m = std::to_string(mixtures);
+            CAPTURE(rule);
+            CAPTURE(mixtures);
+            const fs::path out = scratch() / ("gst_rules_" + rule + "_m" + m);
+            const Run r = gst_launch(rgbd_pipeline(rules_sequence(), out, "fusion=" + rule + " mixtures=" + m));
+            INFO(r.err);
+            REQUIRE(r.status == 0);
+            const fs::path expected = scratch() / ("tool_rules_" + rule + "_m" + m);
+            const Run t = tool("segment --quiet --input " + q(rules_sequence()) + " --out " + q(expected) +
+                               " --mixtures " + m + " --fusion " + rule);
+            INFO(t.err);
+            REQUIRE(t.status == 0);
+            check_same_masks(expected, out, 1, rule_frames);
+            got[rule + "/" + m] = out;
+        }
+    }
+    // The controls: the comparisons above tell every rule and both counts apart.
+    for (const std::string m : {"3", "5"})
+        for (std::size_t a = 0; a < fusion_rules.size(); ++a)
+            for (std::size_t b = a + 1; b < fusion_rules.size(); ++b) {
+                INFO(fusion_rules[a], " and ", fusion_rules[b], " with ", m, " mixtures");
+                CHECK(masks_differ(got[fusion_rules[a] + "/" + m], got[fusion_rules[b] + "/" + m], rule_frames));
+            }
     for (const std::string& rule : fusion_rules) {
-        CAPTURE(rule);
-        const fs::path out = scratch() / ("gst_rgbd_scalar_" + rule);
-        const Run r = gst_launch(rgbd_pipeline(sequence(), out, "fusion=" + rule + " mixtures=3"));
-        INFO(r.err);
-        REQUIRE(r.status == 0);
-        const fs::path expected = scratch() / ("tool_fused3_" + rule);
-        const Run t = tool("segment --quiet --input " + q(sequence()) + " --out " + q(expected) + " --mixtures 3 --fusion " +
-                           rule);
-        INFO(t.err);
-        REQUIRE(t.status == 0);
-        check_same_masks(expected, out);
+        INFO(rule, " with 3 and 5 mixtures");
+        CHECK(masks_differ(got[rule + "/3"], got[rule + "/5"], rule_frames));
     }
 }
 
