@@ -91,10 +91,8 @@ public:
     {
         GstVideoInfo i = info;
         if (!gst_video_frame_map(&frame_, &i, buffer, flags))
-            throw ElementError(ErrorKind::format, std::string("rgbdgmmrgbd: cannot map the ") + what +
-                                                      " buffer as its caps describe it (" +
-                                                      size_text(GST_VIDEO_INFO_WIDTH(&info), GST_VIDEO_INFO_HEIGHT(&info)) +
-                                                      ")");
+            throw ElementError(ErrorKind::format,
+                               unmappable_frame_text(info, buffer, "rgbdgmmrgbd", std::string("the ") + what));
     }
     MappedFrame(const MappedFrame&) = delete;
     MappedFrame& operator=(const MappedFrame&) = delete;
@@ -125,6 +123,7 @@ struct RgbdState {
     BufferRef held_depth;  ///< the last depth frame, with the caps it came with
     GstVideoInfo held_info{};
     bool finished = false;  ///< end of stream reached (state saved)
+    ErrorLatch errors;  ///< the stream's one error (any thread)
 };
 
 }  // namespace
@@ -191,7 +190,8 @@ void forget_stream(RgbdState& st)
 gboolean start(GstAggregator* agg)
 {
     RgbdgmmRgbd* self = self_of(agg);
-    return guarded(element_of(self), [&] {
+    self->state->errors.reset();
+    return guarded(element_of(self), self->state->errors, [&] {
         RgbdState& st = *self->state;
         forget_stream(st);
         // The base class waits for data on every sink pad: an unlinked one
@@ -242,20 +242,23 @@ GstFlowReturn flush(GstAggregator* agg)
 
 /// Caps come in order with the buffers (the base class queues them): the
 /// pad's frame layout from here on. New colour caps renegotiate the output.
+/// Caps this element cannot use are the stream's error, but the event goes
+/// on: a refused one would have upstream post a not-negotiated error too.
 gboolean sink_event(GstAggregator* agg, GstAggregatorPad* pad, GstEvent* event)
 {
     RgbdgmmRgbd* self = self_of(agg);
+    ErrorLatch& errors = self->state->errors;
     if (GST_EVENT_TYPE(event) == GST_EVENT_FLUSH_START) {
         // A blocked aggregate() returns; the model comes back at the next frame.
-        if (!guarded(element_of(self), [&] {
+        if (!guarded(element_of(self), errors, [&] {
                 if (self->state->member) self->state->member->leave();
             })) {
             gst_event_unref(event);
             return FALSE;
         }
     }
-    if (GST_EVENT_TYPE(event) == GST_EVENT_CAPS) {
-        const bool ok = guarded(element_of(self), [&] {
+    if (GST_EVENT_TYPE(event) == GST_EVENT_CAPS && !errors.posted()) {
+        guarded(element_of(self), errors, [&] {
             GstCaps* caps = nullptr;
             gst_event_parse_caps(event, &caps);
             GstVideoInfo info;
@@ -266,10 +269,6 @@ gboolean sink_event(GstAggregator* agg, GstAggregatorPad* pad, GstEvent* event)
             (colour ? self->state->colour_info : self->state->depth_info) = info;
             if (colour) gst_pad_mark_reconfigure(GST_AGGREGATOR_SRC_PAD(agg));
         });
-        if (!ok) {
-            gst_event_unref(event);
-            return FALSE;
-        }
     }
     return GST_AGGREGATOR_CLASS(rgbdgmm_rgbd_parent_class)->sink_event(agg, pad, event);
 }
@@ -279,7 +278,9 @@ GstFlowReturn update_src_caps(GstAggregator* agg, GstCaps* downstream, GstCaps**
 {
     RgbdgmmRgbd* self = self_of(agg);
     GstFlowReturn ret = GST_FLOW_NOT_NEGOTIATED;
-    guarded(element_of(self), [&] {
+    // After the stream's error, no caps: aggregate() then ends the stream quietly.
+    if (self->state->errors.posted()) return GST_AGGREGATOR_FLOW_NEED_DATA;
+    guarded(element_of(self), self->state->errors, [&] {
         const std::optional<GstVideoInfo>& colour = self->state->colour_info;
         if (!colour) {
             // The colour caps are still queued ahead of its first buffer: ask again.
@@ -510,11 +511,16 @@ GstFlowReturn aggregate_step(RgbdgmmRgbd* self, bool timeout)
     return segment_frame(self, colour.buffer, colour_time);
 }
 
+/// After the stream's error FLUSHING, not ERROR: the base class then stops
+/// the sink pads with it, and upstream pauses without posting an error of
+/// its own (ErrorLatch), where ERROR would also push EOS downstream.
 GstFlowReturn aggregate(GstAggregator* agg, gboolean timeout)
 {
     RgbdgmmRgbd* self = self_of(agg);
-    GstFlowReturn ret = GST_FLOW_ERROR;
-    guarded(element_of(self), [&] { ret = aggregate_step(self, timeout != FALSE); });
+    RgbdState& st = *self->state;
+    if (st.errors.posted()) return GST_FLOW_FLUSHING;
+    GstFlowReturn ret = GST_FLOW_FLUSHING;
+    guarded(element_of(self), st.errors, [&] { ret = aggregate_step(self, timeout != FALSE); });
     return ret;
 }
 

@@ -61,6 +61,7 @@ struct SegmentState {
     std::unique_ptr<GroupMember> member;  ///< with a group (its methods take the group's lock: any thread)
     std::vector<std::uint8_t> group_mask;  ///< the group's mask of this element's last frame
     bool had_frame = false;  ///< the state file is saved only for a stream that ran
+    ErrorLatch errors;  ///< the stream's one error (any thread)
 };
 
 }  // namespace
@@ -113,7 +114,8 @@ void finalize(GObject* object)
 gboolean start(GstBaseTransform* trans)
 {
     RgbdgmmSegment* self = self_of(trans);
-    return guarded(element_of(self), [&] {
+    self->state->errors.reset();
+    return guarded(element_of(self), self->state->errors, [&] {
         SegmentState& st = *self->state;
         st.running = settings_now(self);
         check(st.running, false);
@@ -184,15 +186,21 @@ void ensure_model(RgbdgmmSegment* self, int width, int height)
     st.model = std::move(m);
 }
 
-/// Grouped: the model is the group's until the element runs alone.
+/// Grouped: the model is the group's until the element runs alone. A model
+/// that cannot start (a state file of another stream, ...) is the stream's
+/// error, but the caps are accepted: refused caps would have the base class
+/// and upstream retry, and each post an error of their own (ErrorLatch);
+/// the frames then return FLUSHING.
 gboolean set_info(GstVideoFilter* filter, GstCaps*, GstVideoInfo* in_info, GstCaps*, GstVideoInfo*)
 {
     RgbdgmmSegment* self = self_of(filter);
-    return guarded(element_of(self), [&] {
-        SegmentState& st = *self->state;
+    SegmentState& st = *self->state;
+    if (st.errors.posted()) return TRUE;
+    guarded(element_of(self), st.errors, [&] {
         if (st.member && !st.model) return;
         ensure_model(self, GST_VIDEO_INFO_WIDTH(in_info), GST_VIDEO_INFO_HEIGHT(in_info));
     });
+    return TRUE;
 }
 
 void set_group_streams(RgbdgmmSegment* self, int streams)
@@ -205,9 +213,10 @@ void set_group_streams(RgbdgmmSegment* self, int streams)
 GstFlowReturn transform_frame(GstVideoFilter* filter, GstVideoFrame* in, GstVideoFrame* out)
 {
     RgbdgmmSegment* self = self_of(filter);
+    SegmentState& st = *self->state;
+    if (st.errors.posted()) return GST_FLOW_FLUSHING;
     GstFlowReturn ret = GST_FLOW_OK;
-    const bool ok = guarded(element_of(self), [&] {
-        SegmentState& st = *self->state;
+    const bool ok = guarded(element_of(self), st.errors, [&] {
         const Settings now = settings_now(self);
         check_live(now);
         const int width = GST_VIDEO_FRAME_WIDTH(in), height = GST_VIDEO_FRAME_HEIGHT(in);
@@ -240,7 +249,20 @@ GstFlowReturn transform_frame(GstVideoFilter* filter, GstVideoFrame* in, GstVide
         st.had_frame = true;
         set_group_streams(self, streams);
     });
-    return ok ? ret : GST_FLOW_ERROR;
+    return ok ? ret : GST_FLOW_FLUSHING;  // the error is posted: upstream stops without one of its own
+}
+
+/// The base class maps a buffer shorter than its caps say into no frame and
+/// passes on an unwritten mask with a warning: here it is the stream's error.
+GstFlowReturn transform(GstBaseTransform* trans, GstBuffer* in, GstBuffer* out)
+{
+    RgbdgmmSegment* self = self_of(trans);
+    SegmentState& st = *self->state;
+    if (st.errors.posted()) return GST_FLOW_FLUSHING;
+    if (!guarded(element_of(self), st.errors,
+                 [&] { check_frame_fits(GST_VIDEO_FILTER(trans)->in_info, in, "rgbdgmmsegment", "the"); }))
+        return GST_FLOW_FLUSHING;
+    return GST_BASE_TRANSFORM_CLASS(rgbdgmm_segment_parent_class)->transform(trans, in, out);
 }
 
 /// End of stream: the model goes to the state file before EOS goes on. A
@@ -248,9 +270,10 @@ GstFlowReturn transform_frame(GstVideoFilter* filter, GstVideoFrame* in, GstVide
 gboolean sink_event(GstBaseTransform* trans, GstEvent* event)
 {
     RgbdgmmSegment* self = self_of(trans);
+    SegmentState& st = *self->state;
     if (GST_EVENT_TYPE(event) == GST_EVENT_FLUSH_START) {
         // Only leave(): the streaming thread takes the model back at its next frame.
-        if (!guarded(element_of(self), [&] {
+        if (!guarded(element_of(self), st.errors, [&] {
                 if (self->state->member) self->state->member->leave();
             })) {
             gst_event_unref(event);
@@ -258,10 +281,10 @@ gboolean sink_event(GstBaseTransform* trans, GstEvent* event)
         }
     }
     if (GST_EVENT_TYPE(event) == GST_EVENT_EOS) {
-        const bool saved = guarded(element_of(self), [&] {
-            SegmentState& st = *self->state;
+        const bool saved = guarded(element_of(self), st.errors, [&] {
             std::optional<rgbdgmm::State> s =
                 leave_at_end_of_stream(st.member.get(), st.model != nullptr, st.pending_state);
+            if (st.errors.posted()) return;  // a stream that failed saves nothing
             if (!s && st.model) s = st.model->state();
             if (!st.running.state_file.empty() && st.had_frame && s) save_state_file(*s, st.running.state_file);
         });
@@ -313,6 +336,7 @@ static void rgbdgmm_segment_class_init(RgbdgmmSegmentClass* klass)
     trans_class->stop = stop;
     trans_class->transform_caps = transform_caps;
     trans_class->sink_event = sink_event;
+    trans_class->transform = transform;
     trans_class->passthrough_on_same_caps = FALSE;
     trans_class->transform_ip_on_passthrough = FALSE;
     filter_class->set_info = set_info;

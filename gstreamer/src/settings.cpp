@@ -26,6 +26,19 @@ std::string fusions_text()
     return s;
 }
 
+/// What a path that exists but is no regular file is, for a message.
+const char* file_kind(const fs::file_status& st)
+{
+    switch (st.type()) {
+    case fs::file_type::directory: return "a folder";
+    case fs::file_type::character: return "a character device";
+    case fs::file_type::block: return "a block device";
+    case fs::file_type::fifo: return "a pipe";
+    case fs::file_type::socket: return "a socket";
+    default: return "not a file";
+    }
+}
+
 constexpr guint max_group_timeout_ms = 3600000;  // an hour: far beyond any frame interval
 
 std::string number_text(double v)
@@ -190,6 +203,11 @@ void post_error(GstElement* element, ErrorKind kind, const std::string& text)
     }
 }
 
+void ErrorLatch::post(GstElement* element, ErrorKind kind, const std::string& text) noexcept
+{
+    if (!posted_.exchange(true)) post_error(element, kind, text);
+}
+
 void post_warning(GstElement* element, const std::string& text)
 {
     GST_ELEMENT_WARNING(element, STREAM, FORMAT, ("%s", text.c_str()), (nullptr));
@@ -272,9 +290,15 @@ void save_state_file(const rgbdgmm::State& s, const std::string& path)
 std::optional<rgbdgmm::Calibration> load_calibration(const std::string& path)
 {
     if (path.empty()) return std::nullopt;
+    // In the words of the library's readers: a folder or a device is no missing file.
     std::error_code ec;
-    if (!fs::is_regular_file(path, ec))
-        throw ElementError(ErrorKind::read, "rgbdgmm: property calibration '" + path + "': no such file");
+    const fs::file_status st = fs::status(path, ec);
+    if (!fs::exists(st))
+        throw ElementError(ErrorKind::read,
+                           "rgbdgmm: property calibration '" + path + "': does not exist (no such file)");
+    if (!fs::is_regular_file(st))
+        throw ElementError(ErrorKind::read, "rgbdgmm: property calibration '" + path + "': is not a regular file (" +
+                                                file_kind(st) + "); expected a calibration YAML file");
     rgbdgmm::Calibration c;
     try {
         c = rgbdgmm::read_calibration(path);
@@ -286,6 +310,24 @@ std::optional<rgbdgmm::Calibration> load_calibration(const std::string& path)
                                                 number_text(c.depth_unit_mm) +
                                                 "; depth frames (GRAY16_LE) are millimetres, so it must be 1");
     return c;
+}
+
+std::string unmappable_frame_text(const GstVideoInfo& info, GstBuffer* buffer, const std::string& element,
+                                  const std::string& what)
+{
+    return element + ": " + what + " buffer holds " + std::to_string(gst_buffer_get_size(buffer)) +
+           " bytes, but its caps (" + GST_VIDEO_INFO_NAME(&info) + " " +
+           size_text(GST_VIDEO_INFO_WIDTH(&info), GST_VIDEO_INFO_HEIGHT(&info)) + ") describe frames of " +
+           std::to_string(GST_VIDEO_INFO_SIZE(&info)) + " bytes";
+}
+
+void check_frame_fits(const GstVideoInfo& info, GstBuffer* buffer, const std::string& element, const std::string& what)
+{
+    GstVideoInfo i = info;
+    GstVideoFrame frame;
+    if (!gst_video_frame_map(&frame, &i, buffer, GST_MAP_READ))
+        throw ElementError(ErrorKind::format, unmappable_frame_text(info, buffer, element, what));
+    gst_video_frame_unmap(&frame);
 }
 
 std::string size_text(int width, int height) { return std::to_string(width) + "x" + std::to_string(height); }

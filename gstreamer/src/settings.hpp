@@ -9,9 +9,11 @@
 #include <rgbdgmm/params.hpp>
 #include <rgbdgmm/state.hpp>
 
+#include <atomic>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace rgbdgmm_gst {
 
@@ -78,22 +80,61 @@ private:
 void post_error(GstElement* element, ErrorKind kind, const std::string& text);
 void post_warning(GstElement* element, const std::string& text);
 
-/// Runs f; an exception becomes an error on the bus and the result false.
-/// Every entry from GStreamer into C++ goes through here: nothing escapes into C.
-template <class F>
-bool guarded(GstElement* element, F&& f) noexcept
+/// A stream's first error ends it. Posted once: the base classes call back
+/// again after a failure (a refused caps event is sent again with the next
+/// buffer and with EOS, and the base class renegotiates after it), and each
+/// call would post the same error again. The element then returns FLUSHING, not
+/// ERROR or NOT_NEGOTIATED, so that upstream stops without an error of its
+/// own ("Internal data stream error"): the bus holds one ERROR, the cause.
+class ErrorLatch {
+public:
+    /// A new stream (start()).
+    void reset() noexcept { posted_.store(false); }
+    bool posted() const noexcept { return posted_.load(); }
+    /// Posts the error unless one was posted since reset().
+    void post(GstElement* element, ErrorKind kind, const std::string& text) noexcept;
+
+private:
+    std::atomic<bool> posted_{false};
+};
+
+namespace detail {
+/// Runs f; an exception goes to post(kind, text) and the result is false.
+template <class F, class Post>
+bool run_guarded(F&& f, Post&& post) noexcept
 {
     try {
         f();
         return true;
     } catch (const ElementError& e) {
-        post_error(element, e.kind(), e.what());
+        post(e.kind(), e.what());
     } catch (const std::exception& e) {
-        post_error(element, ErrorKind::failed, e.what());
+        post(ErrorKind::failed, e.what());
     } catch (...) {
-        post_error(element, ErrorKind::failed, "rgbdgmm: unknown error");
+        post(ErrorKind::failed, "rgbdgmm: unknown error");
     }
     return false;
+}
+}  // namespace detail
+
+/// Runs f; an exception becomes an error on the bus and the result false.
+/// Every entry from GStreamer into C++ goes through here: nothing escapes into C.
+template <class F>
+bool guarded(GstElement* element, F&& f) noexcept
+{
+    return detail::run_guarded(std::forward<F>(f), [&](ErrorKind kind, const std::string& text) {
+        post_error(element, kind, text);
+    });
+}
+
+/// The same for the streaming thread's entries: the stream's first error
+/// only is posted (ErrorLatch).
+template <class F>
+bool guarded(GstElement* element, ErrorLatch& latch, F&& f) noexcept
+{
+    return detail::run_guarded(std::forward<F>(f), [&](ErrorKind kind, const std::string& text) {
+        latch.post(element, kind, text);
+    });
 }
 
 /// Throws ElementError(settings) naming the first bad property value:
@@ -117,6 +158,14 @@ std::optional<rgbdgmm::Calibration> load_calibration(const std::string& path);
 /// learning-rate) where `s` differs from `other`, as "property NAME = A; the
 /// group's is B"; empty where they agree.
 std::string live_difference(const Settings& s, const Settings& other);
+
+/// Throws ElementError(format) where `buffer` cannot be mapped as the frame
+/// `info` describes (too short for it, mostly), naming both sizes; `what`
+/// names the buffer ("the", "the colour", ...).
+void check_frame_fits(const GstVideoInfo& info, GstBuffer* buffer, const std::string& element, const std::string& what);
+/// Its message: "ELEMENT: WHAT buffer holds N bytes, but its caps (FORMAT WxH) describe frames of M bytes".
+std::string unmappable_frame_text(const GstVideoInfo& info, GstBuffer* buffer, const std::string& element,
+                                  const std::string& what);
 
 /// "WxH".
 std::string size_text(int width, int height);

@@ -20,11 +20,14 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <future>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <thread>
 #include <string>
@@ -341,6 +344,87 @@ int count_files(const fs::path& dir)
     return n;
 }
 
+/// How an in-process run ended, every ERROR on its bus counted.
+struct Ending {
+    bool ended = false;  ///< an ERROR or EOS within the limit, and the NULL state reached within it
+    bool eos = false;
+    int errors = 0;
+    std::string first_error, first_error_source;  ///< its text and the name of the element that posted it
+};
+
+/// Runs `description` to its first ERROR or EOS, then to NULL, each within
+/// `limit`; a run that overruns is left running (and reported as not ended)
+/// rather than waited for, so that a stall is a failure, not a stuck test.
+Ending run_to_end(const std::string& description, std::chrono::milliseconds limit)
+{
+    gst_env();
+    Ending end;
+    GError* parse_error = nullptr;
+    GstElement* pipeline = gst_parse_launch(description.c_str(), &parse_error);
+    if (parse_error) {
+        const std::string text = parse_error->message;
+        g_error_free(parse_error);
+        if (pipeline) gst_object_unref(pipeline);
+        FAIL("cannot parse ", description, ": ", text);
+    }
+    GstBus* bus = gst_element_get_bus(pipeline);
+    auto count = [&](GstMessage* m) {
+        if (GST_MESSAGE_TYPE(m) != GST_MESSAGE_ERROR) return;
+        if (end.errors++ > 0) return;
+        GError* e = nullptr;
+        gchar* debug = nullptr;
+        gst_message_parse_error(m, &e, &debug);
+        end.first_error = e->message;
+        end.first_error_source = GST_MESSAGE_SRC_NAME(m) ? GST_MESSAGE_SRC_NAME(m) : "";
+        g_error_free(e);
+        g_free(debug);
+    };
+    const auto errors_or_eos = static_cast<GstMessageType>(GST_MESSAGE_ERROR | GST_MESSAGE_EOS);
+    gst_element_set_state(pipeline, GST_STATE_PLAYING);
+    GstMessage* first = gst_bus_timed_pop_filtered(
+        bus, static_cast<GstClockTime>(std::chrono::nanoseconds(limit).count()), errors_or_eos);
+    if (!first) return end;  // stalled: the pipeline and its threads are left as they are
+    end.eos = GST_MESSAGE_TYPE(first) == GST_MESSAGE_EOS;
+    count(first);
+    gst_message_unref(first);
+    // Errors that follow the first one come within moments, from the same
+    // streaming threads: give them a chance before NULL stops those threads.
+    while (GstMessage* m = gst_bus_timed_pop_filtered(bus, 20 * GST_MSECOND, GST_MESSAGE_ERROR)) {
+        count(m);
+        gst_message_unref(m);
+    }
+    // NULL on a thread of its own: a deadlock there must not hold up the test.
+    auto stopped = std::make_shared<std::promise<void>>();
+    std::future<void> done = stopped->get_future();
+    std::thread([pipeline, stopped] {
+        gst_element_set_state(pipeline, GST_STATE_NULL);
+        stopped->set_value();
+    }).detach();
+    if (done.wait_for(limit) != std::future_status::ready) return end;
+    // Stopped: whatever the streaming threads posted is on the bus now.
+    while (GstMessage* m = gst_bus_pop_filtered(bus, GST_MESSAGE_ERROR)) {
+        count(m);
+        gst_message_unref(m);
+    }
+    gst_object_unref(bus);
+    gst_object_unref(pipeline);
+    end.ended = true;
+    return end;
+}
+
+/// The pipeline ends with exactly one ERROR, posted by `element` and holding `text`.
+void check_one_error(const std::string& description, const std::string& element, const std::string& text)
+{
+    const Ending end = run_to_end(description, std::chrono::seconds(20));
+    INFO(description);
+    INFO("first error (", end.first_error_source, "): ", end.first_error);
+    CHECK(end.ended);
+    CHECK(!end.eos);
+    CHECK(end.errors == 1);
+    CHECK(end.first_error_source == element);
+    CHECK(end.first_error.find(text) != std::string::npos);
+}
+
 }  // namespace
 
 TEST_CASE("gstreamer: rgbdgmmsegment gives the tool's masks on every backend")
@@ -564,6 +648,83 @@ TEST_CASE("gstreamer: bad properties, caps, files and sizes are errors on the bu
                                           depth_branch(sequence()) + " ! m.depth");
     CHECK(!swapped.eos);
     CHECK((!swapped.parsed || swapped.error));
+}
+
+TEST_CASE("gstreamer: a state file that does not fit the stream is one error at negotiation, and the pipeline ends, "
+          "every time")
+{
+    // A colour + depth state of 32x24 (rule chroma), refused by
+    // rgbdgmmsegment (another policy) and by rgbdgmmrgbd fusion=list1 (another rule).
+    const fs::path state = scratch() / "negotiation_chroma.state";
+    fs::remove(state);
+    auto source = [](const std::string& format) {
+        return "videotestsrc num-buffers=10 ! video/x-raw,format=" + format + ",width=32,height=24,framerate=30/1";
+    };
+    const std::string rgbd_tail = " ! fakesink  " + source("BGR") + " ! m.colour  " + source("GRAY16_LE") + " ! m.depth";
+    REQUIRE(run_in_process("rgbdgmmrgbd name=m state-file=" + q(state) + rgbd_tail).eos);
+    REQUIRE(fs::is_regular_file(state));
+    const std::string saved = read_text(state);
+    const struct {
+        std::string element, description;
+    } cases[] = {
+        {"s", source("BGR") + " ! rgbdgmmsegment name=s state-file=" + q(state) + " ! fakesink"},
+        {"m", "rgbdgmmrgbd name=m fusion=list1 state-file=" + q(state) + rgbd_tail},
+    };
+    // The error came 2 to 7 times, and about 1 run in 30 never ended: 100
+    // runs each (each bounded) miss a 1-in-30 stall with odds of 3 in 100.
+    constexpr int runs = 100;
+    const auto budget = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    for (const auto& c : cases) {
+        CAPTURE(c.description);
+        int ran = 0;
+        for (; ran < runs && std::chrono::steady_clock::now() < budget; ++ran) {
+            const Ending end = run_to_end(c.description, std::chrono::seconds(20));
+            CAPTURE(ran);
+            INFO("first error (", end.first_error_source, "): ", end.first_error);
+            REQUIRE(end.ended);
+            REQUIRE(end.errors == 1);
+            REQUIRE(!end.eos);
+            REQUIRE(end.first_error_source == c.element);
+            REQUIRE(end.first_error.find("does not fit this stream") != std::string::npos);
+        }
+        MESSAGE(ran, " runs of ", c.description);
+        CHECK(ran >= 30);  // a machine too slow for the budget still runs enough to mean something
+    }
+    // The failed streams saved nothing over the state file.
+    CHECK(read_text(state) == saved);
+}
+
+TEST_CASE("gstreamer: a buffer shorter than its caps say is one error naming both sizes")
+{
+    // 3 buffers of 2000 bytes (filesrc blocksize), caps of 40x30 frames.
+    const fs::path raw = scratch() / "short_frames.raw";
+    std::ofstream(raw, std::ios::binary) << std::string(6000, '\x40');
+    auto short_frames = [&](const std::string& format, int block) {
+        return "filesrc location=" + q(raw) + " blocksize=" + std::to_string(block) + " ! video/x-raw,format=" + format +
+               ",width=40,height=30,framerate=30/1";
+    };
+    auto frames = [](const std::string& format) {
+        return "videotestsrc num-buffers=3 ! video/x-raw,format=" + format + ",width=40,height=30,framerate=30/1";
+    };
+    check_one_error(short_frames("BGR", 2000) + " ! rgbdgmmsegment name=s ! fakesink", "s",
+                    "rgbdgmmsegment: the buffer holds 2000 bytes, but its caps (BGR 40x30) describe frames of 3600 bytes");
+    check_one_error("rgbdgmmrgbd name=m ! fakesink  " + short_frames("BGR", 2000) + " ! m.colour  " + frames("GRAY16_LE") +
+                        " ! m.depth",
+                    "m", "rgbdgmmrgbd: the colour buffer holds 2000 bytes, but its caps (BGR 40x30) describe frames of "
+                         "3600 bytes");
+    check_one_error("rgbdgmmrgbd name=m ! fakesink  " + frames("BGR") + " ! m.colour  " + short_frames("GRAY16_LE", 1000) +
+                        " ! m.depth",
+                    "m", "rgbdgmmrgbd: the depth buffer holds 1000 bytes, but its caps (GRAY16_LE 40x30) describe "
+                         "frames of 2400 bytes");
+}
+
+TEST_CASE("gstreamer: calibration naming a folder is one error saying it is not a regular file")
+{
+    const fs::path folder = scratch() / "calibration_folder.yml";
+    fs::create_directories(folder);
+    check_one_error("rgbdgmmrgbd name=m calibration=" + q(folder) + " ! fakesink  " + colour_branch(sequence()) +
+                        " ! m.colour  " + depth_branch(sequence()) + " ! m.depth",
+                    "m", "property calibration '" + folder.string() + "': is not a regular file (a folder)");
 }
 
 TEST_CASE("gstreamer: the outputs have one mask per colour frame when depth has more frames than colour")
