@@ -230,3 +230,10 @@ target_compile_definitions(test_fuzz_state PRIVATE RGBDGMM_FUZZ_CORPUS="${CMAKE_
 set_tests_properties(fuzz_state PROPERTIES TIMEOUT 120)
 add_executable(fuzz_make_state_corpus EXCLUDE_FROM_ALL fuzz/make_state_corpus.cpp)
 target_link_libraries(fuzz_make_state_corpus PRIVATE rgbdgmm::rgbdgmm)
+
+# The README's F1 tables are what their commands print (tests/readme_outputs.py).
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(RGBDGMM_BUILD_EXAMPLES AND Python3_Interpreter_FOUND)
+    add_test(NAME readme_tables COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/readme_outputs.py
+        ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_BINARY_DIR})
+endif()
