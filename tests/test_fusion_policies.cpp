@@ -1,11 +1,13 @@
 // The fusion policies of rgbdgmm/fusion.hpp: each rule's decisions on
 // hand-made inputs, the per-pixel state they leave, their kernel text (and
-// how RGBDGMM_FUSION_RULE writes it), and an accuracy check on two short
-// built-in scenes: margin must beat List 1 on both camouflage presets, and
-// chroma keep the boards that depth cannot resolve. Every backend's equality on every rule is test_backends' rule
+// how RGBDGMM_FUSION_RULE writes it), and accuracy checks on short
+// built-in scenes: margin must beat List 1 on both camouflage presets,
+// chroma keep the boards that depth cannot resolve, and chroma stay within
+// 0.01 of the better modality on every preset. Every backend's equality on every rule is test_backends' rule
 // cross-check (tests/fusion_rules.hpp).
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -13,6 +15,8 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <thread>
+#include <utility>
 #include <vector>
 
 #include "rgbdgmm/eval/metrics.hpp"
@@ -360,5 +364,77 @@ TEST_CASE("ChromaFusion keeps what depth cannot resolve, where margin vetoes it"
         CHECK(e_margin.summary().f1 < 0.1);
         CHECK(chroma_f1 >= colour_f1 - 0.01);
         CHECK(chroma_f1 > 0.5);
+    }
+}
+
+namespace {
+
+/// Renders a scene's frames `ahead` at a time on a second thread while the
+/// caller runs its segmenters on the previous ones (rendering costs more
+/// than segmenting); calls f(index, frame) in order.
+template <class F>
+void for_each_frame_rendered_ahead(const rgbdgmm::synth::Scene& scene, F&& f)
+{
+    const int n = scene.frame_count();
+    const int ahead = 16;
+    std::vector<rgbdgmm::synth::SyntheticFrame> now, next;
+    auto render = [&](std::vector<rgbdgmm::synth::SyntheticFrame>& into, int first) {
+        into.clear();
+        for (int i = first; i < std::min(n, first + ahead); ++i) into.push_back(scene.render(i));
+    };
+    render(now, 0);
+    for (int first = 0; first < n; first += ahead) {
+        std::thread t([&] { render(next, first + ahead); });
+        for (std::size_t k = 0; k < now.size(); ++k) f(first + static_cast<int>(k), now[k]);
+        t.join();
+        std::swap(now, next);
+    }
+}
+
+}  // namespace
+
+// The README's claim: chroma's F1 is at least the better modality's less
+// 0.01 on every preset (synth::preset_names()). The table runs 320x240 and
+// each preset's own length (200-300 frames); here, to fit CI's time, 160x120
+// and 130 frames of each, scored from its warm-up on as the table's.
+// Sanitized builds (.ci/sanitize) run two presets for a few frames and judge
+// nothing: the code paths are the same.
+TEST_CASE("ChromaFusion is within 0.01 of the better modality on every preset")
+{
+    using ChromaPolicy = rgbdgmm::Policy<rgbdgmm::Mixtures<5>, rgbdgmm::ColourBgr8, rgbdgmm::Depth16, rgbdgmm::ChromaFusion>;
+#ifdef RGBDGMM_TEST_SANITIZE
+    constexpr bool judged = false;
+#else
+    constexpr bool judged = true;
+#endif
+    std::vector<std::string> presets = rgbdgmm::synth::preset_names();
+    CHECK(presets.size() == 12);
+    if (!judged) presets.resize(2);
+    for (const std::string& preset : presets) {
+        CAPTURE(preset);
+        const rgbdgmm::synth::Scene scene =
+            short_scene(preset, judged ? 130 : rgbdgmm::synth::make_preset(preset).warmup_frames + 10);
+        const int w = scene.width(), h = scene.height();
+        rgbdgmm::Segmenter<ChromaPolicy, rgbdgmm::ScalarBackend> chroma(w, h);
+        rgbdgmm::eval::SequenceEvaluator e_chroma = after_warmup(scene), e_colour = after_warmup(scene),
+                                         e_depth = after_warmup(scene);
+        for_each_frame_rendered_ahead(scene, [&](int i, const rgbdgmm::synth::SyntheticFrame& f) {
+            const rgbdgmm::Result& r = chroma.apply(rgbdgmm::ImageView::bgr8(f.bgr.data(), w, h),
+                                                    rgbdgmm::ImageView::depth16(f.depth_mm.data(), w, h));
+            e_chroma.add(i, r.fused_mask.data, f.ground_truth);
+            e_colour.add(i, r.colour_mask.data, f.ground_truth);
+            e_depth.add(i, r.depth_mask.data, f.ground_truth);
+        });
+        // F1 is 0/0 where a mask claims nothing (colour on double_camouflage):
+        // counted as 0, as CDnet's F1 of no true positive.
+        auto f1 = [](const rgbdgmm::eval::SequenceEvaluator& e) {
+            const double v = e.summary().f1;
+            return std::isnan(v) ? 0.0 : v;
+        };
+        const double rgb = f1(e_colour), d = f1(e_depth), c = f1(e_chroma);
+        MESSAGE(preset << " (" << scene.frame_count() << " frames, " << e_chroma.frames().size() << " scored): F1 RGB "
+                       << rgb << ", D " << d << ", chroma " << c << ", chroma - max(RGB, D) " << c - std::max(rgb, d));
+        CHECK(e_chroma.frames().size() > 0);
+        if (judged) CHECK(c >= std::max(rgb, d) - 0.01);
     }
 }
