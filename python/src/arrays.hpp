@@ -140,10 +140,28 @@ inline py::object to_array(cv::Mat m)
     return py::array(dtype, {rows, cols, channels}, {step, elem * channels, elem}, held->data, owner);
 }
 
-/// A Python path argument (str or os.PathLike) as a string.
-inline std::string path_text(const py::object& path)
+/// Whether `path` is a path argument: str, bytes or os.PathLike (what
+/// os.fsencode takes).
+inline bool is_path(const py::handle& path)
 {
-    return py::str(py::module_::import("os").attr("fspath")(path)).cast<std::string>();
+    return py::isinstance<py::str>(path) || py::isinstance<py::bytes>(path) || py::hasattr(path, "__fspath__");
+}
+
+/// A path argument as the file system's bytes (os.fsencode: a str in the
+/// file system encoding, bytes as they are), so that b"x.state" names the
+/// file x.state and a name that is not UTF-8 still reaches the file.
+/// TypeError for any other type, ValueError for an embedded NUL (which would
+/// cut the name short), as open() does; `what` names the argument's user.
+inline std::string path_text(const py::object& path, const char* what)
+{
+    if (!is_path(path))
+        throw py::type_error(std::string("rgbdgmm: ") + what + ": path of type " +
+                             py::str(py::type::of(path)).cast<std::string>() + "; expected str, bytes or os.PathLike");
+    std::string text = py::module_::import("os").attr("fsencode")(path).cast<std::string>();
+    if (text.find('\0') != std::string::npos)
+        throw py::value_error(std::string("rgbdgmm: ") + what + ": path with an embedded NUL byte: " +
+                              py::repr(path).cast<std::string>());
+    return text;
 }
 
 }  // namespace rgbdgmm_python

@@ -145,11 +145,13 @@ colour and depth MixtureStates, the fusion rule's planes, frames_seen, policy.
         .def(py::self == py::self)
         .def(py::self != py::self);
     m.def(
-        "load_state", [](const py::object& path) { return rgbdgmm::load_state(path_text(path)); }, py::arg("path"),
+        "load_state", [](const py::object& path) { return rgbdgmm::load_state(path_text(path, "load_state")); },
+        py::arg("path"),
         "Reads a saved model (saveModel, 'rgbdgmm segment --dump-state', rgbdgmm::save_state), checking its "
         "checksum and values: ValueError for a damaged file, RuntimeError for one that cannot be read.");
     m.def(
-        "save_state", [](const State& s, const py::object& path) { rgbdgmm::save_state(s, path_text(path)); },
+        "save_state",
+        [](const State& s, const py::object& path) { rgbdgmm::save_state(s, path_text(path, "save_state")); },
         py::arg("state"), py::arg("path"), "Writes a State in rgbdgmm::save_state's format (loadModel reads it).");
 }
 
@@ -257,7 +259,7 @@ iterating gives every frame.
         .def(
             "write",
             [](const synth::Scene& s, const py::object& path) {
-                const std::string root = path_text(path);
+                const std::string root = path_text(path, "Scene.write");
                 py::gil_scoped_release unlocked;
                 rgbdgmm::io::write_scene(s, root);
             },
@@ -407,7 +409,14 @@ across backends. createBackgroundSubtractorMOG2() is cv2's drop-in (the same mas
 createBackgroundSubtractorRGBD() segments colour + depth. Frames are numpy arrays:
 uint8 (H, W, 3) BGR, uint8 (H, W) grey (MOG2), depth uint16 (H, W) millimetres or
 float32 (H, W) metres. Arrays whose rows are contiguous are read in place; others
-are copied first. A wrong dtype raises TypeError, a wrong shape or value ValueError.
+are copied first. A wrong dtype raises TypeError, a wrong shape or value ValueError,
+before the model is touched. Paths may be str, bytes or os.PathLike.
+
+Threads: the subtractors release the GIL while they work. One subtractor may be
+shared by threads: its calls (apply, the getters and setters, saveModel,
+loadModel, ...) are serialised, one at a time, each frame learned once. Separate
+subtractors run in parallel. Scene.render and Scene.write release the GIL too
+(a Scene does not change); State, Params and SequenceEvaluator keep the GIL.
 )doc";
     m.attr("__version__") = RGBDGMM_VERSION;
     rgbdgmm_python::bind_params(m);

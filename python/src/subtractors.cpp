@@ -3,6 +3,7 @@
 // compiles every policy and backend, kept apart from the light bindings
 // (bindings.cpp) so that the two compile in parallel.
 #include "arrays.hpp"
+#include "guarded.hpp"
 #include "module.hpp"
 
 #include <rgbdgmm/opencv/calibration.hpp>
@@ -21,15 +22,23 @@ namespace {
 using rgbdgmm::BackgroundSubtractorRGBD;
 using rgbdgmm::MOG2Subtractor;
 
-/// cv2's output convention: `fgmask`, when it is a writable C-contiguous
-/// uint8 array of the mask's shape, receives the mask and is returned;
-/// otherwise a new array is returned (cv2 reallocates an unfit output too).
+/// The learningRate-in-fgmask's-place mistake (s.apply(frame, 0.5)) and any
+/// other fgmask that is neither None nor an array: refused before the model
+/// learns from the frame.
+void check_fgmask(const py::object& fgmask)
+{
+    if (!fgmask.is_none() && !py::isinstance<py::array>(fgmask))
+        throw py::type_error("rgbdgmm: fgmask of type " + py::str(py::type::of(fgmask)).cast<std::string>() +
+                             "; expected None or a numpy uint8 array (learningRate is the argument after it)");
+}
+
+/// cv2's output convention: `fgmask` (checked by check_fgmask), when it is a
+/// writable C-contiguous uint8 array of the mask's shape, receives the mask
+/// and is returned; otherwise a new array is returned (cv2 reallocates an
+/// unfit output too).
 py::object deliver(cv::Mat mask, const py::object& fgmask)
 {
     if (fgmask.is_none()) return to_array(std::move(mask));
-    if (!py::isinstance<py::array>(fgmask))
-        throw py::type_error("rgbdgmm: fgmask of type " + py::str(py::type::of(fgmask)).cast<std::string>() +
-                             "; expected None or a numpy uint8 array (learningRate is the argument after it)");
     py::array out = py::reinterpret_borrow<py::array>(fgmask);
     const bool fits = py::isinstance<py::array_t<std::uint8_t>>(out) && out.ndim() == 2 && out.writeable() &&
                       (out.flags() & py::array::c_style) && out.shape(0) == mask.rows && out.shape(1) == mask.cols;
@@ -38,35 +47,52 @@ py::object deliver(cv::Mat mask, const py::object& fgmask)
     return std::move(out);
 }
 
-/// None: depth registered already; "kinect-v1": the built-in Kinect v1
-/// calibration; any other str or os.PathLike: a calibration YAML file.
+/// None: depth registered already; the str "kinect-v1": the built-in Kinect
+/// v1 calibration; any other str, bytes or os.PathLike: a calibration YAML file.
 std::optional<rgbdgmm::Calibration> calibration_of(const py::object& calibration)
 {
     if (calibration.is_none()) return std::nullopt;
     if (py::isinstance<py::str>(calibration) && calibration.cast<std::string>() == kinect_v1_name)
         return rgbdgmm::kinect_v1_calibration();
-    if (!py::isinstance<py::str>(calibration) && !py::hasattr(calibration, "__fspath__"))
+    if (!is_path(calibration))
         throw py::type_error("rgbdgmm: calibration of type " + py::str(py::type::of(calibration)).cast<std::string>() +
-                             "; expected None, \"" + kinect_v1_name + "\" or the path of a calibration YAML file");
-    return rgbdgmm::read_calibration(path_text(calibration));
+                             "; expected None, \"" + kinect_v1_name +
+                             "\" or the path of a calibration YAML file (str, bytes or os.PathLike)");
+    return rgbdgmm::read_calibration(path_text(calibration, "calibration"));
 }
+
+/// What the classes' docstrings say about threads.
+constexpr const char* thread_note = R"doc(
+Threads: one object may be shared by Python threads. Its calls are serialised
+(a call waits, the GIL released, for the one before to finish), so each frame
+is learned once and whole, in the order the calls reach the object; the
+getters, setters, saveModel and loadModel wait their turn the same way.
+Different objects run in parallel.
+)doc";
 
 void bind_mog2(py::module_& m)
 {
-    py::class_<MOG2Subtractor, std::shared_ptr<MOG2Subtractor>> c(m, "BackgroundSubtractorMOG2", R"doc(
+    using S = MOG2Subtractor;
+    using G = Guarded<S>;
+    py::class_<G, std::shared_ptr<G>> c(m, "BackgroundSubtractorMOG2",
+                                        (std::string(R"doc(
 cv2.BackgroundSubtractorMOG2 on rgbdgmm's colour mixture: the same masks and
 background images as OpenCV's, on any backend. Made by
 createBackgroundSubtractorMOG2(). Frames: uint8 (H, W, 3) BGR or (H, W) grey.
-)doc");
+A refused call (TypeError, ValueError) leaves the model as it was.
+)doc") + thread_note).c_str());
     c.def(
          "apply",
-         [](MOG2Subtractor& s, const py::array& image, const py::object& fgmask, double learningRate) {
+         [](G& g, const py::array& image, const py::object& fgmask, double learningRate) {
+             // Every check that Python can make comes first; the C++ ones
+             // (learningRate, the parameters) come before its model update.
              const Frame f = colour_frame(image, true);
-             cv::Mat mask;
-             {
-                 py::gil_scoped_release unlocked;
-                 s.apply(f.mat, mask, learningRate);
-             }
+             check_fgmask(fgmask);
+             cv::Mat mask = g.with([&](S& s) {
+                 cv::Mat out;
+                 s.apply(f.mat, out, learningRate);
+                 return out;
+             });
              return deliver(std::move(mask), fgmask);
          },
          py::arg("image"), py::arg("fgmask") = py::none(), py::arg("learningRate") = -1.0,
@@ -74,147 +100,214 @@ createBackgroundSubtractorMOG2(). Frames: uint8 (H, W, 3) BGR or (H, W) grey.
          "`learningRate` (negative = automatic, 0 = not at all, 1 = restart from this frame).")
         .def(
             "getBackgroundImage",
-            [](const MOG2Subtractor& s) {
-                cv::Mat b;
-                s.getBackgroundImage(b);
-                return to_array(std::move(b));
+            [](G& g) {
+                return to_array(g.with([](S& s) {
+                    cv::Mat b;
+                    s.getBackgroundImage(b);
+                    return b;
+                }));
             },
             "The background image (the frames' layout), None before the first frame.")
-        .def("getHistory", &MOG2Subtractor::getHistory)
-        .def("setHistory", &MOG2Subtractor::setHistory, py::arg("history"))
-        .def("getNMixtures", &MOG2Subtractor::getNMixtures)
-        .def("setNMixtures", &MOG2Subtractor::setNMixtures, py::arg("nmixtures"),
+        .def("getHistory", locked<S>(&S::getHistory))
+        .def("setHistory", locked<S>(&S::setHistory), py::arg("history"))
+        .def("getNMixtures", locked<S>(&S::getNMixtures))
+        .def("setNMixtures", locked<S>(&S::setNMixtures), py::arg("nmixtures"),
              "3 or 5 (ValueError otherwise); another count starts a new model.")
-        .def("getBackgroundRatio", &MOG2Subtractor::getBackgroundRatio)
-        .def("setBackgroundRatio", &MOG2Subtractor::setBackgroundRatio, py::arg("ratio"))
-        .def("getVarThreshold", &MOG2Subtractor::getVarThreshold)
-        .def("setVarThreshold", &MOG2Subtractor::setVarThreshold, py::arg("varThreshold"))
-        .def("getVarThresholdGen", &MOG2Subtractor::getVarThresholdGen)
-        .def("setVarThresholdGen", &MOG2Subtractor::setVarThresholdGen, py::arg("varThresholdGen"))
-        .def("getVarInit", &MOG2Subtractor::getVarInit)
-        .def("setVarInit", &MOG2Subtractor::setVarInit, py::arg("varInit"))
-        .def("getVarMin", &MOG2Subtractor::getVarMin)
-        .def("setVarMin", &MOG2Subtractor::setVarMin, py::arg("varMin"))
-        .def("getVarMax", &MOG2Subtractor::getVarMax)
-        .def("setVarMax", &MOG2Subtractor::setVarMax, py::arg("varMax"))
-        .def("getComplexityReductionThreshold", &MOG2Subtractor::getComplexityReductionThreshold)
-        .def("setComplexityReductionThreshold", &MOG2Subtractor::setComplexityReductionThreshold, py::arg("ct"))
-        .def("getDetectShadows", &MOG2Subtractor::getDetectShadows)
-        .def("setDetectShadows", &MOG2Subtractor::setDetectShadows, py::arg("detectShadows"))
-        .def("getShadowValue", &MOG2Subtractor::getShadowValue)
-        .def("setShadowValue", &MOG2Subtractor::setShadowValue, py::arg("value"))
-        .def("getShadowThreshold", &MOG2Subtractor::getShadowThreshold)
-        .def("setShadowThreshold", &MOG2Subtractor::setShadowThreshold, py::arg("threshold"))
-        .def("clear", &MOG2Subtractor::clear, "Forgets the model: the next frame starts a new one.")
-        .def("empty", &MOG2Subtractor::empty)
-        .def("getDefaultName", [](const MOG2Subtractor& s) { return std::string(s.getDefaultName()); })
+        .def("getBackgroundRatio", locked<S>(&S::getBackgroundRatio))
+        .def("setBackgroundRatio", locked<S>(&S::setBackgroundRatio), py::arg("ratio"))
+        .def("getVarThreshold", locked<S>(&S::getVarThreshold))
+        .def("setVarThreshold", locked<S>(&S::setVarThreshold), py::arg("varThreshold"))
+        .def("getVarThresholdGen", locked<S>(&S::getVarThresholdGen))
+        .def("setVarThresholdGen", locked<S>(&S::setVarThresholdGen), py::arg("varThresholdGen"))
+        .def("getVarInit", locked<S>(&S::getVarInit))
+        .def("setVarInit", locked<S>(&S::setVarInit), py::arg("varInit"))
+        .def("getVarMin", locked<S>(&S::getVarMin))
+        .def("setVarMin", locked<S>(&S::setVarMin), py::arg("varMin"))
+        .def("getVarMax", locked<S>(&S::getVarMax))
+        .def("setVarMax", locked<S>(&S::setVarMax), py::arg("varMax"))
+        .def("getComplexityReductionThreshold", locked<S>(&S::getComplexityReductionThreshold))
+        .def("setComplexityReductionThreshold", locked<S>(&S::setComplexityReductionThreshold), py::arg("ct"))
+        .def("getDetectShadows", locked<S>(&S::getDetectShadows))
+        .def("setDetectShadows", locked<S>(&S::setDetectShadows), py::arg("detectShadows"))
+        .def("getShadowValue", locked<S>(&S::getShadowValue))
+        .def("setShadowValue", locked<S>(&S::setShadowValue), py::arg("value"))
+        .def("getShadowThreshold", locked<S>(&S::getShadowThreshold))
+        .def("setShadowThreshold", locked<S>(&S::setShadowThreshold), py::arg("threshold"))
+        .def("clear", locked<S>(&S::clear), "Forgets the model: the next frame starts a new one.")
+        .def("empty", locked<S>(&S::empty))
+        .def("getDefaultName", locked<S>(&S::getDefaultName))
         .def(
-            "save", [](const MOG2Subtractor& s, const py::object& path) { s.save(path_text(path)); },
+            "save",
+            [](G& g, const py::object& path) {
+                const std::string p = path_text(path, "save");
+                g.with([&](S& s) { s.save(p); });
+            },
             py::arg("filename"), "The parameters, in MOG2's file format (cv2's save()).")
         .def(
-            "saveModel", [](const MOG2Subtractor& s, const py::object& path) { s.saveModel(path_text(path)); },
+            "saveModel",
+            [](G& g, const py::object& path) {
+                const std::string p = path_text(path, "saveModel");
+                g.with([&](S& s) { s.saveModel(p); });
+            },
             py::arg("path"), "The trained model (save_state's format); ValueError before the first frame.")
         .def(
-            "loadModel", [](MOG2Subtractor& s, const py::object& path) { s.loadModel(path_text(path)); },
+            "loadModel",
+            [](G& g, const py::object& path) {
+                const std::string p = path_text(path, "loadModel");
+                g.with([&](S& s) { s.loadModel(p); });
+            },
             py::arg("path"), "Continues from a saveModel file; the parameters stay this subtractor's.")
-        .def("getBackendName", &MOG2Subtractor::getBackendName)
-        .def("getFramesSeen", &MOG2Subtractor::getFramesSeen, "Frames learned since the model started.");
+        .def("getBackendName", locked<S>(&S::getBackendName))
+        .def("getFramesSeen", locked<S>(&S::getFramesSeen), "Frames learned since the model started.");
 
     m.def(
         "createBackgroundSubtractorMOG2",
         [](int history, double varThreshold, bool detectShadows, const std::string& backend) {
-            // cv::Ptr derives from std::shared_ptr, the holder pybind11 knows.
-            return std::shared_ptr<MOG2Subtractor>(
-                rgbdgmm::createMOG2Subtractor(history, varThreshold, detectShadows, backend));
+            // cv::Ptr derives from std::shared_ptr.
+            return std::make_shared<G>(rgbdgmm::createMOG2Subtractor(history, varThreshold, detectShadows, backend));
         },
         py::arg("history") = 500, py::arg("varThreshold") = 16.0, py::arg("detectShadows") = true,
         py::arg("backend") = "scalar",
         "cv2.createBackgroundSubtractorMOG2's drop-in; backend: a name of backends().");
 }
 
+/// The RGB-D subtractor and the frame sizes its calibration fixes, which the
+/// binding checks itself: the C++ subtractor builds its model for those
+/// sizes before the frames' own check, so a refused first frame would leave
+/// a model behind (saveModel and getBackgroundImage would then answer).
+struct Rgbd {
+    std::shared_ptr<BackgroundSubtractorRGBD> subtractor;
+    std::optional<rgbdgmm::Calibration> calibration;  ///< a mapping one; none where depth is registered already
+};
+
+void check_calibrated_size(const cv::Mat& m, const rgbdgmm::Intrinsics& camera, const char* what)
+{
+    if (m.cols != camera.width || m.rows != camera.height)
+        throw std::invalid_argument(std::string("rgbdgmm: ") + what + " frame of " + std::to_string(m.cols) + "x" +
+                              std::to_string(m.rows) + "; the calibration's " + what + " camera is " +
+                              std::to_string(camera.width) + "x" + std::to_string(camera.height));
+}
+
 void bind_rgbd(py::module_& m)
 {
-    py::class_<BackgroundSubtractorRGBD, std::shared_ptr<BackgroundSubtractorRGBD>> c(m, "BackgroundSubtractorRGBD", R"doc(
+    using S = BackgroundSubtractorRGBD;
+    using G = Guarded<Rgbd>;
+    // Rgbd's methods are its subtractor's.
+    const auto call = [](auto method) {
+        return [method](G& g) { return g.with([&](Rgbd& r) { return ((*r.subtractor).*method)(); }); };
+    };
+    py::class_<G, std::shared_ptr<G>> c(m, "BackgroundSubtractorRGBD", (std::string(R"doc(
 Colour and depth mixtures fused by a rule. Made by createBackgroundSubtractorRGBD().
 Colour uint8 (H, W, 3) BGR; depth uint16 (H, W) millimetres or float32 (H, W) metres
 (0, and NaN for float, = no reading), of the colour frame's size without a
-calibration, of the depth camera's with one.
-)doc");
+calibration, of the depth camera's with one. A refused call (TypeError,
+ValueError) leaves the model as it was.
+)doc") + thread_note + R"doc(getColourMask() and getDepthMask() give the last
+frame's, whichever thread applied it.
+)doc").c_str());
     c.def(
          "apply",
-         [](BackgroundSubtractorRGBD& s, const py::array& colour, const py::array& depth, const py::object& fgmask,
-            double learningRate) {
+         [](G& g, const py::array& colour, const py::array& depth, const py::object& fgmask, double learningRate) {
              const Frame cf = colour_frame(colour, false);
              const Frame df = depth_frame(depth);
-             cv::Mat mask;
-             {
-                 py::gil_scoped_release unlocked;
-                 s.apply(cf.mat, df.mat, mask, learningRate);
-             }
+             check_fgmask(fgmask);
+             cv::Mat mask = g.with([&](Rgbd& r) {
+                 if (r.calibration) {
+                     check_calibrated_size(cf.mat, r.calibration->colour, "colour");
+                     check_calibrated_size(df.mat, r.calibration->depth, "depth");
+                 }
+                 cv::Mat out;
+                 r.subtractor->apply(cf.mat, df.mat, out, learningRate);
+                 return out;
+             });
              return deliver(std::move(mask), fgmask);
          },
          py::arg("colour"), py::arg("depth"), py::arg("fgmask") = py::none(), py::arg("learningRate") = -1.0,
          "The fused mask (uint8 (H, W), 0 / 255) of the colour frame's size.")
         .def(
             "getColourMask",
-            [](const BackgroundSubtractorRGBD& s) {
-                cv::Mat mask;
-                s.getColourMask(mask);
-                return to_array(std::move(mask));
+            [](G& g) {
+                return to_array(g.with([](Rgbd& r) {
+                    cv::Mat mask;
+                    r.subtractor->getColourMask(mask);
+                    return mask;
+                }));
             },
             "The last frame's colour mask (0 / 255, shadows 127); None before the first frame.")
         .def(
             "getDepthMask",
-            [](const BackgroundSubtractorRGBD& s) {
-                cv::Mat mask;
-                s.getDepthMask(mask);
-                return to_array(std::move(mask));
+            [](G& g) {
+                return to_array(g.with([](Rgbd& r) {
+                    cv::Mat mask;
+                    r.subtractor->getDepthMask(mask);
+                    return mask;
+                }));
             },
             "The last frame's depth mask in the colour frame (registered where there is a calibration).")
         .def(
             "getBackgroundImage",
-            [](const BackgroundSubtractorRGBD& s) {
-                cv::Mat b;
-                s.getBackgroundImage(b);
-                return to_array(std::move(b));
+            [](G& g) {
+                return to_array(g.with([](Rgbd& r) {
+                    cv::Mat b;
+                    r.subtractor->getBackgroundImage(b);
+                    return b;
+                }));
             },
             "The colour background (uint8 (H, W, 3)); None before the first frame.")
         .def(
             "getDepthBackgroundImage",
-            [](const BackgroundSubtractorRGBD& s) {
-                cv::Mat b;
-                s.getDepthBackgroundImage(b);
-                return to_array(std::move(b));
+            [](G& g) {
+                return to_array(g.with([](Rgbd& r) {
+                    cv::Mat b;
+                    r.subtractor->getDepthBackgroundImage(b);
+                    return b;
+                }));
             },
             "The depth background in millimetres (uint16, the depth model's grid); None before the first frame.")
-        .def("getParams", &BackgroundSubtractorRGBD::getParams, "A copy of the parameters.")
-        .def("setParams", &BackgroundSubtractorRGBD::setParams, py::arg("params"),
-             "Checked at once (ValueError); used from the next frame, the model kept.")
-        .def("getNMixtures", &BackgroundSubtractorRGBD::getNMixtures)
-        .def("getFusionName", &BackgroundSubtractorRGBD::getFusionName)
-        .def("getBackendName", &BackgroundSubtractorRGBD::getBackendName)
-        .def("clear", &BackgroundSubtractorRGBD::clear, "Forgets the model: the next frame starts a new one.")
-        .def("getDefaultName", [](const BackgroundSubtractorRGBD& s) { return std::string(s.getDefaultName()); })
+        .def("getParams", call(&S::getParams), "A copy of the parameters.")
         .def(
-            "saveModel", [](const BackgroundSubtractorRGBD& s, const py::object& path) { s.saveModel(path_text(path)); },
+            "setParams",
+            [](G& g, rgbdgmm::Params params) {  // a copy, made with the GIL held
+                g.with([&](Rgbd& r) { r.subtractor->setParams(params); });
+            },
+            py::arg("params"), "Checked at once (ValueError); used from the next frame, the model kept.")
+        .def("getNMixtures", call(&S::getNMixtures))
+        .def("getFusionName", call(&S::getFusionName))
+        .def("getBackendName", call(&S::getBackendName))
+        .def("clear", call(&S::clear), "Forgets the model: the next frame starts a new one.")
+        .def("getDefaultName", call(&S::getDefaultName))
+        .def(
+            "saveModel",
+            [](G& g, const py::object& path) {
+                const std::string p = path_text(path, "saveModel");
+                g.with([&](Rgbd& r) { r.subtractor->saveModel(p); });
+            },
             py::arg("path"), "The trained model (save_state's format); ValueError before the first frame.")
         .def(
-            "loadModel", [](BackgroundSubtractorRGBD& s, const py::object& path) { s.loadModel(path_text(path)); },
+            "loadModel",
+            [](G& g, const py::object& path) {
+                const std::string p = path_text(path, "loadModel");
+                g.with([&](Rgbd& r) { r.subtractor->loadModel(p); });
+            },
             py::arg("path"), "Continues from a saveModel file of this fusion rule.");
 
     m.def(
         "createBackgroundSubtractorRGBD",
         [](const std::string& fusion, const py::object& calibration, const std::string& backend,
            const std::optional<rgbdgmm::Params>& params, int nmixtures) {
-            return std::shared_ptr<BackgroundSubtractorRGBD>(rgbdgmm::createBackgroundSubtractorRGBD(
-                fusion, backend, calibration_of(calibration), params.value_or(rgbdgmm::Params{}), nmixtures));
+            Rgbd r;
+            r.calibration = calibration_of(calibration);
+            r.subtractor = rgbdgmm::createBackgroundSubtractorRGBD(fusion, backend, r.calibration,
+                                                                   params.value_or(rgbdgmm::Params{}), nmixtures);
+            if (r.calibration && r.calibration->is_identity()) r.calibration.reset();  // as the subtractor does
+            return std::make_shared<G>(std::make_shared<Rgbd>(std::move(r)));
         },
         py::arg("fusion") = rgbdgmm::DefaultFusionRule::name, py::arg("calibration") = py::none(),
         py::arg("backend") = "scalar", py::arg("params") = py::none(), py::arg("nmixtures") = 5,
         "fusion: a name of fusion_rules() (default the tool's); calibration: None (depth registered to "
         "colour already), \"kinect-v1\" (the built-in Kinect v1 calibration) or a calibration YAML path "
-        "('rgbdgmm calibration' writes one); backend: a name of backends(); params: Params() (the default); "
-        "nmixtures: 3 or 5.");
+        "(str, bytes or os.PathLike; 'rgbdgmm calibration' writes one); backend: a name of backends(); "
+        "params: Params() (the default); nmixtures: 3 or 5.");
 }
 
 }  // namespace

@@ -7,11 +7,13 @@ set(python_test_environment
 if(TARGET rgbdgmm)
     list(APPEND python_test_environment "RGBDGMM_TOOL=$<TARGET_FILE:rgbdgmm>")
 endif()
-foreach(name IN ITEMS mog2 mog2_api rgbd rgbd_tool arrays state synth metrics)
+foreach(name IN ITEMS mog2 mog2_api rgbd rgbd_tool arrays state synth metrics threads refusals paths)
     add_test(NAME python_${name}
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py)
     set_tests_properties(python_${name} PROPERTIES ENVIRONMENT "${python_test_environment}" SKIP_RETURN_CODE 77)
 endforeach()
+# test_threads gives each test's threads 60 s; a hang must not hold ctest for its 1500 s default.
+set_tests_properties(python_threads PROPERTIES TIMEOUT 600)
 # examples/segment_video.py on a few frames of vtest.avi (77 without it).
 add_test(NAME python_example_segment_video
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/segment_video.py --frames 5

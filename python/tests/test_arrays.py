@@ -166,6 +166,7 @@ def test_cpp_exceptions_become_python_ones(tmp_path):
         rgbdgmm.createBackgroundSubtractorMOG2(backend="cuda")
     with pytest.raises(ValueError, match="nmixtures = 4"):
         s.setNMixtures(4)
-    s.setVarThreshold(-1.0)
+    # Refused by the setter, or (where the setter stores it) by the next apply.
     with pytest.raises(ValueError, match="varThreshold"):
+        s.setVarThreshold(-1.0)
         s.apply(frame)
