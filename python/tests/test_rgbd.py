@@ -81,7 +81,9 @@ def test_learning_rate_zero_leaves_the_model(scene):
         assert np.array_equal(s.apply(f.colour, f.depth), t.apply(f.colour, f.depth))
 
 
-def test_kinect_calibration_registers_depth():
+def test_kinect_calibration_fixes_the_frame_sizes():
+    # Sizes only: the registered masks and model are compared byte for byte
+    # with the tool's in test_rgbd_tool.py (test_registered_depth_equals_the_tools).
     scene = rgbdgmm.Scene("ordinary", 640, 480, frames=2, registered=False)
     s = rgbdgmm.createBackgroundSubtractorRGBD(calibration=rgbdgmm.kinect_v1)
     for f in scene:

@@ -1,12 +1,21 @@
 """rgbdgmm.createBackgroundSubtractorRGBD against the rgbdgmm tool: the masks
 `rgbdgmm segment` writes for a synthetic scene are the module's, byte for byte,
 for the default fusion rule and List 1, on every backend; the module's metrics
-are the tool's; a calibration file the tool writes is the built-in one."""
+are the tool's; with a calibration (depth registered into the colour frame)
+the masks and the trained model are the tool's too; a calibration file the
+tool writes is the built-in one.
+
+The tool is the reference for registration because it is the C++ path a user
+runs on files: its own front end (a Segmenter built from --calibration, frames
+read from the folder's PNGs), sharing with the module only the library, not
+the OpenCV drop-in subtractor nor the numpy conversions this module adds."""
 import cv2
 import numpy as np
 import pytest
 
 import rgbdgmm
+
+from conftest import read_calibration_yaml, write_calibration
 
 FRAMES = 80  # the walkers enter from frame 60
 
@@ -82,3 +91,50 @@ def test_calibration_file_is_the_builtin_kinect_v1(tool, tmp_path):
     for frame in scene:
         assert np.array_equal(from_file.apply(frame.colour, frame.depth), builtin.apply(frame.colour, frame.depth))
         assert np.array_equal(from_file.getDepthMask(), builtin.getDepthMask())
+
+
+def written_frames(root, count):
+    """The colour and depth frames of an SBM folder, as the tool reads them."""
+    frames = []
+    for i in range(count):
+        colour = cv2.imread(str(root / "input" / f"in{i:06d}.png"), cv2.IMREAD_COLOR)
+        depth = cv2.imread(str(root / "depth" / f"d{i:06d}.png"), cv2.IMREAD_UNCHANGED)
+        assert colour is not None and depth is not None and depth.dtype == np.uint16, f"frame {i} of {root}"
+        frames.append((colour, depth))
+    return frames
+
+
+@pytest.fixture(scope="module")
+def unregistered(tool, tmp_path_factory):
+    """A scene whose depth is rendered by the depth camera (registered=False),
+    written as an SBM folder, and the calibration it was rendered with: the
+    tool's Kinect v1 figures at the scene's size, without distortion."""
+    root = tmp_path_factory.mktemp("unregistered")
+    tool("calibration", "--kinect-v1", root / "kinect.yml")
+    calibration = write_calibration(root / "scene.yml", 128, 96, read_calibration_yaml(root / "kinect.yml"))
+    rgbdgmm.Scene("challenging", 128, 96, frames=FRAMES, seed=3, registered=False).write(root / "seq")
+    return root / "seq", calibration
+
+
+@pytest.mark.parametrize("backend", rgbdgmm.backends())
+def test_registered_depth_equals_the_tools(tool, unregistered, tmp_path, backend):
+    folder, calibration = unregistered
+    out = tmp_path / "masks"
+    tool("segment", "--quiet", "--input", folder, "--out", out, "--backend", backend, "--calibration", calibration,
+         "--dump-state", tmp_path / "tool.state")
+    registered = rgbdgmm.createBackgroundSubtractorRGBD(calibration=calibration, backend=backend)
+    as_is = rgbdgmm.createBackgroundSubtractorRGBD(backend=backend)  # depth pixel (x, y) taken as colour pixel (x, y)
+    moved = depth_foreground = 0
+    for i, (colour, depth) in enumerate(written_frames(folder, FRAMES)):
+        mask = registered.apply(colour, depth)
+        expected = cv2.imread(str(out / f"bin{i:06d}.png"), cv2.IMREAD_UNCHANGED)
+        assert np.array_equal(mask, expected), f"{backend}: frame {i}'s fused mask differs from the tool's"
+        as_is.apply(colour, depth)
+        depth_foreground += np.count_nonzero(registered.getDepthMask())
+        moved += not np.array_equal(registered.getDepthMask(), as_is.getDepthMask())
+    # The comparison means something only where registration moves the depth
+    # foreground and that foreground reaches the fused mask.
+    assert depth_foreground > 1000 and moved > FRAMES // 2, (depth_foreground, moved)
+    registered.saveModel(tmp_path / "module.state")
+    assert (tmp_path / "module.state").read_bytes() == (tmp_path / "tool.state").read_bytes(), \
+        f"{backend}: the trained model differs from the tool's --dump-state"
