@@ -233,3 +233,20 @@ def test_separate_objects_in_parallel_match_alone(backend, tmp_path):
         for j in range(CALLS):
             assert np.array_equal(masks[i][j], alone.apply(frames[(i + j) % THREADS])), f"object {i}, call {j}"
         assert saved(subtractors[i], tmp_path / f"{i}.bin") == saved(alone, tmp_path / f"alone{i}.bin")
+
+
+def test_scene_renders_in_parallel():
+    # Scene.render releases the GIL too; a Scene does not change, so frames
+    # rendered by threads at once are those rendered one by one.
+    scene = rgbdgmm.Scene("challenging", 48, 36, frames=THREADS * 3)
+    rendered = {}
+
+    def work(i):
+        for k in range(i, scene.frame_count, THREADS):
+            rendered[k] = scene.render(k)
+
+    run_together(work)
+    for k in range(scene.frame_count):
+        alone = scene[k]
+        for plane in ("colour", "depth", "ground_truth", "roi"):
+            assert np.array_equal(getattr(rendered[k], plane), getattr(alone, plane)), f"frame {k}, {plane}"
