@@ -276,12 +276,9 @@ TEST_CASE("MOG2Subtractor: bad frames, learning rates, parameters and counts are
     CHECK(mog2::first_difference(mask, kept).empty());  // a refused call leaves the caller's mask too
     CHECK_THROWS_WITH_AS(ours->setNMixtures(4), doctest::Contains("3 or 5"), std::invalid_argument);
     CHECK(ours->getNMixtures() == 5);
-    ours->setVarMin(100);  // above varMax: refused at the next frame, which the order of setters cannot know
-    CHECK_THROWS_WITH_AS(ours->apply(colour_mat(scene), mask), doctest::Contains("varMax"), std::invalid_argument);
-    ours->setVarMin(4);
-    ours->setShadowValue(300);
-    CHECK_THROWS_WITH_AS(ours->apply(colour_mat(scene), mask), doctest::Contains("shadowValue"), std::invalid_argument);
-    ours->setShadowValue(127);
+    // Bad setters are refused at once, the value not stored (more in the case below).
+    CHECK_THROWS_WITH_AS(ours->setVarMin(100), doctest::Contains("setVarMin(100)"), std::invalid_argument);
+    CHECK_THROWS_WITH_AS(ours->setShadowValue(300), doctest::Contains("shadowValue"), std::invalid_argument);
     CHECK(ours->getFramesSeen() == 10);
     for (int i = 0; i < 10; ++i) step();
 
@@ -396,3 +393,88 @@ TEST_CASE("BackgroundSubtractorRGBD: what it refuses")
     CHECK_THROWS_WITH_AS(kinect->apply(cv::Mat(480, 640, CV_8UC3, cv::Scalar::all(5)), depth, mask),
                          doctest::Contains("depth"), std::invalid_argument);
 }
+
+TEST_CASE("saveModel / loadModel: an empty path is refused as such, not as a failed rename")
+{
+    cv::Ptr<rgbdgmm::MOG2Subtractor> mog2 = rgbdgmm::createMOG2Subtractor();
+    xcheck::Scene scene(40, 30, 5u);
+    scene.render(0);
+    cv::Mat mask;
+    mog2->apply(colour_mat(scene), mask);
+    CHECK_THROWS_WITH_AS(mog2->saveModel(""), doctest::Contains("saveModel: an empty path; expected a file name"),
+                         std::invalid_argument);
+    CHECK_THROWS_WITH_AS(mog2->loadModel(""), doctest::Contains("loadModel: an empty path; expected a file name"),
+                         std::invalid_argument);
+    CHECK(mog2->getFramesSeen() == 1);
+    cv::Ptr<rgbdgmm::BackgroundSubtractorRGBD> rgbd = rgbdgmm::createBackgroundSubtractorRGBD();
+    rgbd->apply(colour_mat(scene), depth_mat(scene.depth16(), CV_16UC1), mask);
+    CHECK_THROWS_WITH_AS(rgbd->saveModel(""), doctest::Contains("saveModel: an empty path"), std::invalid_argument);
+}
+
+TEST_CASE("MOG2Subtractor: a bad setter is refused at once, naming the parameter and the constraint, and changes nothing")
+{
+    cv::Ptr<rgbdgmm::MOG2Subtractor> ours = rgbdgmm::createMOG2Subtractor();
+    cv::Ptr<rgbdgmm::MOG2Subtractor> reference = rgbdgmm::createMOG2Subtractor();
+    xcheck::Scene scene(40, 30, 5u);
+    cv::Mat mask, mask_ref, bg, bg_ref;
+    int n = 0;
+    auto step = [&](const std::string& after) {
+        scene.render(n++);
+        ours->apply(colour_mat(scene), mask);
+        reference->apply(colour_mat(scene), mask_ref);
+        require_same(mask, mask_ref, "mask after " + after);
+        ours->getBackgroundImage(bg);
+        reference->getBackgroundImage(bg_ref);
+        require_same(bg, bg_ref, "background after " + after);
+    };
+    for (int i = 0; i < 5; ++i) step("the first frames");
+    const std::string params = written(*ours);
+    struct Bad {
+        const char* what;
+        std::function<void(cv::BackgroundSubtractorMOG2&)> set;
+        std::vector<const char*> words;
+    };
+    const std::vector<Bad> bad = {
+        {"setShadowValue(300)", [](auto& m) { m.setShadowValue(300); }, {"setShadowValue(300)", "colour.shadowValue = 300", "1..254"}},
+        {"setVarMin(100)", [](auto& m) { m.setVarMin(100); },
+         {"setVarMin(100)", "colour.varMin = 100 is above colour.varMax = 75", "colour.varMin <= colour.varInit <= colour.varMax"}},
+        {"setVarMax(10)", [](auto& m) { m.setVarMax(10); }, {"setVarMax(10)", "colour.varInit = 15 is above colour.varMax = 10"}},
+        {"setVarInit(1000)", [](auto& m) { m.setVarInit(1000); }, {"setVarInit(1000)", "colour.varInit = 1000 is above"}},
+        {"setVarMin(0)", [](auto& m) { m.setVarMin(0); }, {"setVarMin(0)", "colour.varMin = 0; expected a value in (0,"}},
+        {"setHistory(0)", [](auto& m) { m.setHistory(0); }, {"setHistory(0)", "colour.history = 0; expected >= 1"}},
+        {"setVarThreshold(-1)", [](auto& m) { m.setVarThreshold(-1); }, {"setVarThreshold(-1)", "colour.varThreshold = -1"}},
+        {"setVarThresholdGen(nan)", [](auto& m) { m.setVarThresholdGen(std::nan("")); }, {"colour.varThresholdGen = nan"}},
+        {"setBackgroundRatio(2)", [](auto& m) { m.setBackgroundRatio(2); }, {"colour.backgroundRatio = 2"}},
+        {"setComplexityReductionThreshold(1)", [](auto& m) { m.setComplexityReductionThreshold(1); },
+         {"colour.complexityReductionThreshold = 1"}},
+        {"setShadowThreshold(-0.5)", [](auto& m) { m.setShadowThreshold(-0.5); }, {"colour.shadowThreshold = -0.5"}},
+    };
+    for (const Bad& b : bad) {
+        std::string error = "no exception";
+        try {
+            b.set(*ours);
+        } catch (const std::invalid_argument& e) {
+            error = e.what();
+        }
+        INFO(b.what << ": " << error);
+        for (const char* w : b.words) CHECK(error.find(w) != std::string::npos);
+        CHECK(written(*ours) == params);  // the value was not stored
+        ours->getBackgroundImage(bg);      // and the model still answers
+        reference->getBackgroundImage(bg_ref);
+        require_same(bg, bg_ref, std::string("background right after ") + b.what);
+        step(b.what);
+    }
+    // read() of a file with a bad value: refused whole, nothing taken from it.
+    cv::FileStorage fs("bad.yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
+    fs << "name" << rgbdgmm::MOG2Subtractor::file_name << "history" << 77 << "shadowValue" << 300;
+    cv::FileStorage in(fs.releaseAndGetString(), cv::FileStorage::READ | cv::FileStorage::MEMORY);
+    CHECK_THROWS_WITH_AS(ours->read(in.root()), doctest::Contains("colour.shadowValue = 300"), std::invalid_argument);
+    CHECK(written(*ours) == params);
+    step("a refused read()");
+    // Pairs are checked against the current values: widen first, then narrow.
+    ours->setVarMax(200);
+    ours->setVarInit(150);
+    ours->setVarMin(100);
+    CHECK(ours->getVarMin() == 100.0);
+}
+

@@ -318,3 +318,41 @@ TEST_CASE("load_state refuses files that are not states")
     std::remove(path.c_str());
     CHECK_THROWS_WITH_AS(load_state("does-not-exist.bin"), doctest::Contains("cannot open"), std::runtime_error);
 }
+
+TEST_CASE("varMin <= varInit <= varMax broken: the message names both ends and the constraint")
+{
+    using P = Policy<Mixtures<3>, ColourBgr8, Depth16>;
+    Params p;
+    p.colour.varMin = 100.0;  // above varMax 75: it is varMin that is wrong here, not varMax
+    std::string e = error_of([&] { Segmenter<P, ScalarBackend>(W, H, p); });
+    CHECK(e.find("colour.varMin = 100 is above colour.varMax = 75") != std::string::npos);
+    CHECK(e.find("expected colour.varMin <= colour.varInit <= colour.varMax") != std::string::npos);
+    p = Params{};
+    p.colour.varMin = 20.0;  // above varInit 15
+    e = error_of([&] { Segmenter<P, ScalarBackend>(W, H, p); });
+    CHECK(e.find("colour.varMin = 20 is above colour.varInit = 15") != std::string::npos);
+    p = Params{};
+    p.depth.varMax = 100.0;  // below varInit 400
+    e = error_of([&] { Segmenter<P, ScalarBackend>(W, H, p); });
+    CHECK(e.find("depth.varInit = 400 is above depth.varMax = 100") != std::string::npos);
+    p = Params{};
+    p.colour.varMax = -1.0;  // out of range on its own: named alone, as before
+    e = error_of([&] { Segmenter<P, ScalarBackend>(W, H, p); });
+    CHECK(e.find("parameter colour.varMax = -1; expected a value in (0, 1e+12]") != std::string::npos);
+}
+
+TEST_CASE("save_state and load_state: an empty path is refused as such")
+{
+    using P = Policy<Mixtures<3>, ColourBgr8, Depth16>;
+    Segmenter<P, ScalarBackend> seg(W, H);
+    Scene s;
+    s.frame(0);
+    seg.apply(s.colour(), s.depth16());
+    CHECK_THROWS_WITH_AS(save_state(seg.state(), ""), doctest::Contains("save_state: an empty path; expected a file name"),
+                         std::invalid_argument);
+    CHECK_THROWS_WITH_AS(load_state(""), doctest::Contains("load_state: an empty path; expected a file name"),
+                         std::invalid_argument);
+    std::FILE* partial = std::fopen(".partial", "rb");
+    CHECK(partial == nullptr);  // nothing written on the way
+    if (partial) std::fclose(partial);
+}

@@ -63,8 +63,9 @@ struct Params {
     MixtureParams colour = colour_defaults();
     MixtureParams depth = depth_defaults();
     /// Both mixtures' learning rate: negative = automatic (1/min(2n, history)
-    /// at frame n, as MOG2), 0 = classify without learning (the model stays
-    /// untouched), 1 = forget the model and start again from this frame (as MOG2).
+    /// at frame n, as MOG2), 0 = classify only (the mixtures are not updated;
+    /// the frame is still counted in frames_seen, as MOG2 counts it), 1 =
+    /// forget the model and start again from this frame (as MOG2).
     double learningRate = -1.0;
     /// AugmentedBgrd: millimetres -> 4th channel; 255/8000 maps the Kinect's
     /// range onto one byte, like the paper's 4-byte pixels.
@@ -116,9 +117,21 @@ inline void validate(const MixtureParams& p, const std::string& stream)
     require_float_in(p.varThreshold, 0.0, max_var_threshold, true, s + "varThreshold");
     require_float_in(p.varThresholdGen, 0.0, max_var_threshold, true, s + "varThresholdGen");
     require_float_in(p.backgroundRatio, 0.0, 1.0, true, s + "backgroundRatio");
+    // Each variance on its own first, then their order, naming both ends of
+    // the pair that breaks it (varMin above varMax is varMin's fault as much).
     require_float_in(p.varMin, 0.0, max_variance, true, s + "varMin");
-    require_float_in(p.varMax, p.varMin, max_variance, false, s + "varMax");
-    require_float_in(p.varInit, p.varMin, p.varMax, false, s + "varInit");
+    require_float_in(p.varMax, 0.0, max_variance, true, s + "varMax");
+    require_float_in(p.varInit, 0.0, max_variance, true, s + "varInit");
+    const std::string order = "; expected " + s + "varMin <= " + s + "varInit <= " + s + "varMax";
+    const auto ordered = [&](double lo, const char* lo_name, double hi, const char* hi_name) {
+        // Rounding to float keeps the order of values that are ordered as doubles.
+        if (!(lo <= hi))
+            throw std::invalid_argument("rgbdgmm: parameter " + s + lo_name + " = " + detail::number_text(lo) +
+                                        " is above " + s + hi_name + " = " + detail::number_text(hi) + order);
+    };
+    ordered(p.varMin, "varMin", p.varMax, "varMax");
+    ordered(p.varMin, "varMin", p.varInit, "varInit");
+    ordered(p.varInit, "varInit", p.varMax, "varMax");
     // [0, 1): 1 would prune every mode; a value just below 1 rounds to 1.0f.
     require_float_in(p.complexityReductionThreshold, 0.0, 1.0, false, s + "complexityReductionThreshold");
     require(static_cast<float>(p.complexityReductionThreshold) < 1.0f, s + "complexityReductionThreshold",

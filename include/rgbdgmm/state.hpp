@@ -31,6 +31,7 @@
 #include <utility>
 #include <vector>
 
+#include "file_check.hpp"
 #include "kernel/state.h"
 #include "policy.hpp"
 
@@ -379,23 +380,22 @@ inline void read_mixture(StateReader& r, MixtureState& m, const std::string& nam
 }  // namespace detail
 
 /// Writes `s` in the format above, through a temporary file renamed into
-/// place. Throws std::invalid_argument for a state state_problem() refuses,
+/// place. Throws std::invalid_argument for an empty path or a state state_problem() refuses,
 /// std::runtime_error where the file cannot be written or `path` names
 /// something other than a regular file (a device such as /dev/null, a pipe,
 /// a folder): the rename would put the file in its place.
 inline void save_state(const State& s, const std::string& path)
 {
+    // Before anything else: "" would become a file named ".partial" and a failed rename.
+    if (path.empty()) throw std::invalid_argument("rgbdgmm: save_state: an empty path; expected a file name");
     if (!detail::host_is_little_endian()) throw std::runtime_error("rgbdgmm: save_state supports little-endian hosts only");
     const std::string problem = state_problem(s, s.policy.counter_limit);
     if (!problem.empty()) throw std::invalid_argument("rgbdgmm: save_state: " + problem);
     for (const std::string* name : {&s.policy.colour, &s.policy.depth, &s.policy.fusion})
         if (name->size() > 255)
             throw std::invalid_argument("rgbdgmm: save_state: policy name '" + *name + "' is longer than 255 characters");
-    std::error_code ec;
-    const std::filesystem::file_status there = std::filesystem::status(path, ec);
-    if (std::filesystem::exists(there) && !std::filesystem::is_regular_file(there))
-        throw std::runtime_error("rgbdgmm: cannot write state file " + path +
-                                 ": it exists and is not a regular file (a device, pipe or folder)");
+    const std::string unwritable = detail::output_file_problem(path);
+    if (!unwritable.empty()) throw std::runtime_error("rgbdgmm: cannot write state file " + path + ": it " + unwritable);
     const std::string tmp = path + ".partial";
     {
         std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
@@ -434,9 +434,11 @@ inline void save_state(const State& s, const std::string& path)
 
 /// Reads a file written by save_state. Throws std::runtime_error naming the
 /// file and what is wrong: not a regular file, not a state, truncated, a
-/// checksum mismatch, trailing bytes, or a value no model can hold.
+/// checksum mismatch, trailing bytes, or a value no model can hold
+/// (std::invalid_argument for an empty path).
 inline State load_state(const std::string& path)
 {
+    if (path.empty()) throw std::invalid_argument("rgbdgmm: load_state: an empty path; expected a file name");
     std::error_code ec;
     const std::filesystem::file_status st = std::filesystem::status(path, ec);
     if (ec || !std::filesystem::exists(st)) throw std::runtime_error("rgbdgmm: cannot open state file " + path);

@@ -9,6 +9,7 @@
 
 #include <rgbdgmm/calibration.hpp>
 #include <rgbdgmm/eval/metrics.hpp>
+#include <rgbdgmm/file_check.hpp>
 #include <rgbdgmm/io/sequence.hpp>
 #include <rgbdgmm/io/writer.hpp>
 #include <rgbdgmm/opencv.hpp>
@@ -80,16 +81,16 @@ SegmentOptions parse(int argc, char** argv)
     o.no_write = a.has("no-write");
     o.quiet = a.has("quiet");
     o.ground_truth = a.str("ground-truth", "auto");
-    if (a.has("calibration") && o.calibration.empty()) throw UsageError("segment: --calibration needs a file");
+    // An empty value would otherwise read as the option left out.
+    for (const char* option : {"calibration", "params", "dump-state"})
+        if (a.has(option) && a.str(option).empty()) throw UsageError(std::string("segment: --") + option + " needs a file");
     return o;
 }
 
 /// The calibration in `path`, checked against the input's frame sizes.
 rgbdgmm::Calibration load_calibration(const std::string& path, const io::Sequence& seq)
 {
-    std::error_code ec;
-    if (!fs::is_regular_file(path, ec)) throw UsageError("segment: --calibration " + path + ": no such file");
-    rgbdgmm::Calibration c;
+    rgbdgmm::Calibration c;  // read_calibration names a folder, a device or a missing file itself
     try {
         c = rgbdgmm::read_calibration(path);
     } catch (const std::exception& e) {
@@ -118,7 +119,8 @@ void check_dump_path(const fs::path& path)
     std::error_code ec;
     const fs::file_status st = fs::status(path, ec);
     if (fs::is_directory(st)) throw UsageError(what + "is a folder; expected a file name");
-    if (fs::exists(st) && !fs::is_regular_file(st)) throw UsageError(what + "exists and is not a regular file");
+    if (fs::exists(st) && !fs::is_regular_file(st))
+        throw UsageError(what + "exists and is not a regular file (" + rgbdgmm::detail::file_kind(st) + ")");
     const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
     if (!fs::is_directory(dir, ec)) throw UsageError(what + "folder " + dir.string() + " does not exist");
     fs::path probe = path;

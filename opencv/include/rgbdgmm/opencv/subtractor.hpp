@@ -17,11 +17,14 @@
 //  - nmixtures is 3 or 5 (the compiled-in counts): setNMixtures / read of
 //    another value throws std::invalid_argument and keeps the model; a new
 //    count starts a new model (MOG2 would keep a model of the old shape).
-//  - Setters store their value (rounded to float where MOG2 stores a float,
-//    so the getters return what MOG2's return); the whole set is checked by
-//    rgbdgmm::validate at the next apply(), which refuses the frame with
-//    std::invalid_argument naming the parameter, the model untouched (so
-//    setVarMin / setVarMax work in either order). shadowValue must be 1..254.
+//  - Setters check their value at once, against the other current values
+//    (rgbdgmm::validate): a bad one throws std::invalid_argument naming the
+//    setter, the parameter and the rule, and is not stored, so the
+//    subtractor goes on exactly as before. The order varMin <= varInit <=
+//    varMax holds after every setter: to move the range, widen it first.
+//    shadowValue must be 1..254. Values are rounded to float where MOG2
+//    stores a float, so the getters return what MOG2's return. read() takes
+//    a file's values all or none, by the same checks.
 //  - learningRate must be negative (automatic), in [0, 1], and 1 restarts the
 //    model, as in MOG2; an empty frame or one of another type is refused.
 //  - clear() forgets the model (the next frame starts a new one).
@@ -83,6 +86,7 @@ public:
 
     void save(const std::string& path) const
     {
+        if (path.empty()) throw std::invalid_argument(std::string("rgbdgmm: saveModel: ") + file_problem_empty());
         if (!model_) throw std::invalid_argument("rgbdgmm: saveModel: there is no model yet; apply() a frame first");
         save_state(model_->state(), path);
     }
@@ -91,6 +95,7 @@ public:
     /// names; the parameters stay this subtractor's own.
     void load(const std::string& path)
     {
+        if (path.empty()) throw std::invalid_argument(std::string("rgbdgmm: loadModel: ") + file_problem_empty());
         const State s = load_state(path);
         const StatePolicy& p = s.policy;
         const bool rgbd = spec_.depth_type >= 0 || !spec_.fusion.empty();
@@ -116,6 +121,9 @@ public:
     Params params_;
     ModelSpec spec_;
     std::unique_ptr<AnyModel> model_;
+
+private:
+    static const char* file_problem_empty() { return "an empty path; expected a file name"; }
 };
 
 inline void copy_plane(const Plane<std::uint8_t>& p, cv::OutputArray out)
@@ -175,31 +183,44 @@ public:
         detail::copy_plane(core_.model_->background_colour(core_.params_), backgroundImage);
     }
 
+    // Each setter checks its value first (set_checked): see the top of this file.
     int getHistory() const override { return colour().history; }
-    void setHistory(int history) override { colour().history = history; }
+    void setHistory(int v) override { set_checked("setHistory", &MixtureParams::history, v, v); }
     int getNMixtures() const override { return core_.spec_.modes; }
     /// 3 or 5; another count starts a new model, an unbuilt one throws.
     void setNMixtures(int nmixtures) override { core_.set_modes(nmixtures); }
     double getBackgroundRatio() const override { return colour().backgroundRatio; }
-    void setBackgroundRatio(double ratio) override { colour().backgroundRatio = as_float(ratio); }
+    void setBackgroundRatio(double v) override
+    {
+        set_checked("setBackgroundRatio", &MixtureParams::backgroundRatio, as_float(v), v);
+    }
     double getVarThreshold() const override { return colour().varThreshold; }
-    void setVarThreshold(double varThreshold) override { colour().varThreshold = varThreshold; }
+    void setVarThreshold(double v) override { set_checked("setVarThreshold", &MixtureParams::varThreshold, v, v); }
     double getVarThresholdGen() const override { return colour().varThresholdGen; }
-    void setVarThresholdGen(double varThresholdGen) override { colour().varThresholdGen = as_float(varThresholdGen); }
+    void setVarThresholdGen(double v) override
+    {
+        set_checked("setVarThresholdGen", &MixtureParams::varThresholdGen, as_float(v), v);
+    }
     double getVarInit() const override { return colour().varInit; }
-    void setVarInit(double varInit) override { colour().varInit = as_float(varInit); }
+    void setVarInit(double v) override { set_checked("setVarInit", &MixtureParams::varInit, as_float(v), v); }
     double getVarMin() const override { return colour().varMin; }
-    void setVarMin(double varMin) override { colour().varMin = as_float(varMin); }
+    void setVarMin(double v) override { set_checked("setVarMin", &MixtureParams::varMin, as_float(v), v); }
     double getVarMax() const override { return colour().varMax; }
-    void setVarMax(double varMax) override { colour().varMax = as_float(varMax); }
+    void setVarMax(double v) override { set_checked("setVarMax", &MixtureParams::varMax, as_float(v), v); }
     double getComplexityReductionThreshold() const override { return colour().complexityReductionThreshold; }
-    void setComplexityReductionThreshold(double ct) override { colour().complexityReductionThreshold = as_float(ct); }
+    void setComplexityReductionThreshold(double v) override
+    {
+        set_checked("setComplexityReductionThreshold", &MixtureParams::complexityReductionThreshold, as_float(v), v);
+    }
     bool getDetectShadows() const override { return colour().detectShadows; }
     void setDetectShadows(bool detectShadows) override { colour().detectShadows = detectShadows; }
     int getShadowValue() const override { return colour().shadowValue; }
-    void setShadowValue(int value) override { colour().shadowValue = value; }
+    void setShadowValue(int v) override { set_checked("setShadowValue", &MixtureParams::shadowValue, v, v); }
     double getShadowThreshold() const override { return colour().shadowThreshold; }
-    void setShadowThreshold(double threshold) override { colour().shadowThreshold = as_float(threshold); }
+    void setShadowThreshold(double v) override
+    {
+        set_checked("setShadowThreshold", &MixtureParams::shadowThreshold, as_float(v), v);
+    }
 
     using cv::Algorithm::write;
     /// The keys, order and number types of MOG2's write().
@@ -249,7 +270,13 @@ public:
         take("shadowValue", p.shadowValue);
         take("shadowThreshold", p.shadowThreshold);
         round_as_mog2(p);
-        core_.set_modes(modes);
+        try {
+            validate(p, "colour");
+        } catch (const std::invalid_argument& e) {
+            throw std::invalid_argument(std::string("rgbdgmm: MOG2Subtractor::read: ") + without_prefix(e.what()) +
+                                        "; nothing was read");
+        }
+        core_.set_modes(modes);  // throws before anything changed
         colour() = p;
     }
 
@@ -278,6 +305,27 @@ private:
         return s;
     }
     static double as_float(double v) { return static_cast<double>(static_cast<float>(v)); }
+    static std::string without_prefix(const std::string& message)
+    {
+        const std::string prefix = "rgbdgmm: ";
+        return message.compare(0, prefix.size(), prefix) == 0 ? message.substr(prefix.size()) : message;
+    }
+    /// Stores `value` only where the colour set stays valid with it; else
+    /// throws naming the setter and what broke, every value kept (a stored
+    /// bad value would make every later call fail).
+    template <class T>
+    void set_checked(const char* setter, T MixtureParams::*field, T value, double given)
+    {
+        MixtureParams p = colour();
+        p.*field = value;
+        try {
+            validate(p, "colour");
+        } catch (const std::invalid_argument& e) {
+            throw std::invalid_argument(std::string("rgbdgmm: ") + setter + "(" + detail::number_text(given) +
+                                        ") refused, nothing changed: " + without_prefix(e.what()));
+        }
+        colour() = p;
+    }
     /// MOG2 keeps these as float: so do its getters and its files. The
     /// kernels read floats anyway, so no mask changes.
     static void round_as_mog2(MixtureParams& p)
