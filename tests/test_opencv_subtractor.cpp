@@ -478,3 +478,34 @@ TEST_CASE("MOG2Subtractor: a bad setter is refused at once, naming the parameter
     CHECK(ours->getVarMin() == 100.0);
 }
 
+TEST_CASE("BackgroundSubtractorRGBD: float depth below 1 mm is no reading on every backend, exactly as 0")
+{
+    for (const std::string& backend : built()) {
+        INFO(backend);
+        cv::Ptr<rgbdgmm::BackgroundSubtractorRGBD> tiny = rgbdgmm::createBackgroundSubtractorRGBD("list1", backend);
+        cv::Ptr<rgbdgmm::BackgroundSubtractorRGBD> zero = rgbdgmm::createBackgroundSubtractorRGBD("list1", backend);
+        xcheck::Scene scene(48, 32, 3u);
+        cv::Mat fused_t, fused_z, depth_t, depth_z, bg_t, bg_z;
+        const float values[] = {1e-42f, std::numeric_limits<float>::denorm_min(), std::numeric_limits<float>::min(),
+                                0.0009f};
+        for (int n = 0; n < 30; ++n) {
+            scene.render(n);
+            cv::Mat d_tiny = depth_mat(scene.depth32(), CV_32FC1).clone();
+            cv::Mat d_zero = d_tiny.clone();
+            for (int y = 0; y < d_tiny.rows; y += 3)  // a sparse grid, moving from frame 10 on
+                for (int x = (n >= 10 ? n % 3 : 0); x < d_tiny.cols; x += 3) {
+                    d_tiny.at<float>(y, x) = values[(x + y + n) % 4];
+                    d_zero.at<float>(y, x) = 0.0f;
+                }
+            tiny->apply(colour_mat(scene), d_tiny, fused_t);
+            zero->apply(colour_mat(scene), d_zero, fused_z);
+            require_same(fused_t, fused_z, "fused mask of frame " + std::to_string(n));
+            tiny->getDepthMask(depth_t);
+            zero->getDepthMask(depth_z);
+            require_same(depth_t, depth_z, "depth mask of frame " + std::to_string(n));
+        }
+        tiny->getDepthBackgroundImage(bg_t);
+        zero->getDepthBackgroundImage(bg_z);
+        require_same(bg_t, bg_z, "depth background");
+    }
+}

@@ -356,3 +356,43 @@ TEST_CASE("save_state and load_state: an empty path is refused as such")
     CHECK(partial == nullptr);  // nothing written on the way
     if (partial) std::fclose(partial);
 }
+
+TEST_CASE("float metres below 1 mm (a denormal, say) are no reading, like 0 and NaN")
+{
+    float mm = -1.0f;
+    for (float tiny : {1e-42f, std::numeric_limits<float>::denorm_min(), std::numeric_limits<float>::min(), 1e-20f,
+                       0.0009f, -0.0f}) {
+        INFO("metres " << tiny);
+        CHECK(DepthMetres32::to_mm(tiny, &mm) == 0);
+        CHECK(mm == 0.0f);
+    }
+    CHECK(DepthMetres32::to_mm(0.001f, &mm) == 1);  // 1 mm, Depth16's smallest reading
+    CHECK(mm == 1.0f);
+    CHECK(DepthMetres32::to_mm(2.5f, &mm) == 1);
+    CHECK(mm == 2500.0f);
+
+    // In a segmenter they learn and classify as Depth16's 0: one pixel always,
+    // another from frame 20 on, after it had readings.
+    using P16 = Policy<Mixtures<3>, ColourBgr8, Depth16>;
+    using P32 = Policy<Mixtures<3>, ColourBgr8, DepthMetres32>;
+    Segmenter<P16, ScalarBackend> a(W, H);
+    Segmenter<P32, ScalarBackend> b(W, H);
+    Scene s;
+    const int always = 5 * W + 12, later = 9 * W + 2;
+    for (int t = 0; t < 40; ++t) {
+        s.frame(t);
+        s.mm[always] = 0;
+        s.metres[always] = t % 2 ? 1e-42f : 0.0004f;
+        if (t >= 20) {
+            s.mm[later] = 0;
+            s.metres[later] = std::numeric_limits<float>::denorm_min();
+        }
+        a.apply(s.colour(), s.depth16());
+        b.apply(s.colour(), s.depth32());
+        REQUIRE(a.result().depth_mask.data == b.result().depth_mask.data);
+        REQUIRE(a.result().fused_mask.data == b.result().fused_mask.data);
+        REQUIRE(a.result().depth_margin.data == b.result().depth_margin.data);
+    }
+    CHECK(b.state().depth.modes_used[always] == 0);
+    CHECK(b.state() == a.state());
+}

@@ -150,8 +150,10 @@ struct Depth16 {
     RGBDGMM_DEPTH_CONVERSIONS(ushort, rgbdgmm_depth16_to_mm, rgbdgmm_depth16_from_mm)
 };
 
-/// 32-bit float depth in metres; 0, NaN, negative or infinite = no reading
-/// (cv::Mat CV_32FC1). Modelled in millimetres like Depth16.
+/// 32-bit float depth in metres (cv::Mat CV_32FC1), modelled in millimetres
+/// like Depth16. No reading: 0, NaN, negative, infinite, above 1e6 m, or
+/// below 1 mm once converted (metres * 1000 < 1, Depth16's smallest reading:
+/// a denormal such as 1e-42 is no distance, not a surface at 0 mm).
 struct DepthMetres32 {
     static constexpr LayoutKind kind = LayoutKind::depth;
     static constexpr const char* name = "DepthMetres32";

@@ -2,7 +2,8 @@
  *
  * Depth is modelled in millimetres whatever its layout, so one set of depth
  * parameters (in mm^2) serves every layout. A depth layout's "no reading"
- * (0 for 16-bit millimetres; 0, NaN, negative or infinite for float metres)
+ * (0 for 16-bit millimetres; for float metres 0, NaN, negative, infinite,
+ * beyond RGBDGMM_DEPTH_METRES_MAX or below 1 mm once converted)
  * yields valid = 0 and 0 mm: such a pixel neither updates its model nor
  * claims foreground. Each layout of rgbdgmm/layout.hpp names its functions
  * here, which every backend then calls. */
@@ -15,6 +16,12 @@
 /* Largest float depth in metres taken as a reading (beyond any range sensor,
  * and far from where metres * 1000 could overflow). */
 #define RGBDGMM_DEPTH_METRES_MAX 1.0e6f
+
+/* Smallest float depth taken as a reading, once in millimetres: Depth16's
+ * smallest reading. Below it (0.4 mm, a denormal such as 1e-42 m) no sensor
+ * measured a distance, and the mixture would learn a surface at 0 mm. The test
+ * is on the product, so a device that flushes denormals to zero agrees. */
+#define RGBDGMM_DEPTH_MIN_MM 1.0f
 
 /* Margin reported for a depth pixel with no reading. */
 #define RGBDGMM_MARGIN_NO_READING (-1.0f)
@@ -65,8 +72,10 @@ RGBDGMM_INLINE int rgbdgmm_depth16_to_mm(rgbdgmm_u16 v, float* mm)
 
 RGBDGMM_INLINE int rgbdgmm_depth_metres_to_mm(float metres, float* mm)
 {
-    int valid = metres > 0.0f && metres <= RGBDGMM_DEPTH_METRES_MAX;
-    *mm = valid ? metres * 1000.0f : 0.0f;
+    float v = metres * 1000.0f;
+    /* NaN fails both comparisons. */
+    int valid = v >= RGBDGMM_DEPTH_MIN_MM && metres <= RGBDGMM_DEPTH_METRES_MAX;
+    *mm = valid ? v : 0.0f;
     return valid;
 }
 
