@@ -216,7 +216,9 @@ TEST_CASE("state: copy, restore, save and load give identical continuations")
     CHECK(a.state() == State::for_policy<P>(W, H, W, H));
 }
 
-TEST_CASE("learning rate 0 leaves the whole model untouched; 1 restarts it")
+// The README's words: "0 = classify only: the mixtures are not updated; the
+// frame is still counted, as MOG2 does".
+TEST_CASE("learning rate 0 classifies only: the mixtures keep their bytes, the frame is counted; 1 restarts")
 {
     using P = Policy<Mixtures<3>, ColourBgr8, Depth16>;
     Segmenter<P, ScalarBackend> seg(W, H);
@@ -231,6 +233,15 @@ TEST_CASE("learning rate 0 leaves the whole model untouched; 1 restarts it")
     State after = seg.state();
     CHECK(after.colour == before.colour);
     CHECK(after.depth == before.depth);
+    for (const auto* m : {&before.colour, &before.depth}) {
+        const MixtureState& a = m == &before.colour ? after.colour : after.depth;
+        CHECK(std::memcmp(a.weight.data(), m->weight.data(), m->weight.size() * sizeof(float)) == 0);
+        CHECK(std::memcmp(a.variance.data(), m->variance.data(), m->variance.size() * sizeof(float)) == 0);
+        CHECK(std::memcmp(a.mean.data(), m->mean.data(), m->mean.size() * sizeof(float)) == 0);
+        CHECK(a.modes_used == m->modes_used);
+    }
+    CHECK(after.frames_seen == before.frames_seen + 1);
+    CHECK(seg.frames_seen() == 21);
     seg.apply(s.colour(), s.depth16(), 1.0);
     CHECK(seg.frames_seen() == 1);
     Segmenter<P, ScalarBackend> fresh(W, H);
