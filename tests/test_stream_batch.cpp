@@ -1,12 +1,14 @@
 // StreamBatch: N cameras in one engine equal, byte for byte and every frame,
-// N Segmenters of the reference backend, on every backend (the reference's
-// own batch included), for rules with and without a frame context.
+// N Segmenters of the reference backend (every Result plane, margins
+// included, and the whole state), on every backend (the reference's own
+// batch included), for rules with and without a frame context.
 #include <doctest/doctest.h>
 
 #include <algorithm>
 #include <cstring>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "backend_cases.hpp"
@@ -21,6 +23,31 @@ bool same_mask(const ImageView& got, const Plane<std::uint8_t>& want)
 {
     return got.width == want.width && got.height == want.height &&
            std::memcmp(got.data, want.data.data(), want.data.size()) == 0;
+}
+
+/// Stream s's rows [s * h, (s + 1) * h) of one stacked plane (an empty plane
+/// stays empty).
+template <class T>
+Plane<T> stream_rows(const Plane<T>& stacked, int s, int h)
+{
+    if (stacked.empty()) return Plane<T>();
+    Plane<T> one(stacked.width, h, stacked.channels);
+    const std::size_t n = one.data.size();
+    std::memcpy(one.data.data(), stacked.data.data() + n * static_cast<std::size_t>(s), n * sizeof(T));
+    return one;
+}
+
+/// Stream s's Result out of the batch's stacked one: every plane Result has
+/// (masks, margins, colour evidence, the registered planes), so that
+/// compare_result compares them all.
+Result stream_result(const Result& stacked, int s, int h)
+{
+    Result one;
+    std::apply([&](auto&... to) {
+        std::apply([&](const auto&... from) { ((to = stream_rows(from, s, h)), ...); },
+                   xcheck::detail::members_of(stacked));
+    }, xcheck::detail::members_of(one));
+    return one;
 }
 
 /// Stream 0's colour from frame 40 on: the top 40 % of its rows lit 1.5
@@ -85,12 +112,16 @@ std::string batch_difference(int streams, int w, int h, int frames)
             batch.apply(P::has_colour ? colour : depth, lr);
         for (int s = 0; s < streams; ++s) {
             const Segmenter<P, Reference>& ref = *refs[static_cast<std::size_t>(s)];
+            // Every plane of the result (masks, margins, colour evidence) and
+            // the whole state, frames_seen and policy included, every frame;
+            // the mask views the batch hands out too.
             std::string report;
+            compare_result(ref.result(), stream_result(batch.stacked_result(), s, h), report);
             bool same = same_mask(batch.fused_mask(s), ref.result().fused_mask);
             if constexpr (P::has_colour) same = same && same_mask(batch.colour_mask(s), ref.result().colour_mask);
             if constexpr (P::depth_mixture) same = same && same_mask(batch.depth_mask(s), ref.result().depth_mask);
-            if (!same) report += "masks differ\n";
-            if (n % 10 == 9 || n == frames - 1) compare_state(ref.state(), batch.state(s), report);
+            if (!same) report += "mask views differ\n";
+            compare_state(ref.state(), batch.state(s), report);
             if (!report.empty())
                 return Case::name() + " " + policy_name<P>() + " batch of " + std::to_string(streams) + " " +
                        std::to_string(w) + "x" + std::to_string(h) + " stream " + std::to_string(s) + " frame " +
