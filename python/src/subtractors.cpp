@@ -52,7 +52,8 @@ py::object deliver(cv::Mat mask, const py::object& fgmask)
 std::optional<rgbdgmm::Calibration> calibration_of(const py::object& calibration)
 {
     if (calibration.is_none()) return std::nullopt;
-    if (py::isinstance<py::str>(calibration) && calibration.cast<std::string>() == kinect_v1_name)
+    // Compared as Python strings: a str path need not encode as UTF-8 (os.fsdecode's surrogates).
+    if (py::isinstance<py::str>(calibration) && calibration.equal(py::str(kinect_v1_name)))
         return rgbdgmm::kinect_v1_calibration();
     if (!is_path(calibration))
         throw py::type_error("rgbdgmm: calibration of type " + py::str(py::type::of(calibration)).cast<std::string>() +

@@ -124,6 +124,8 @@ def test_a_name_that_is_not_utf8(folder, frames):
     resumed.loadModel(os.fsdecode(raw))
     assert resumed.getFramesSeen() == len(frames)
     assert rgbdgmm.load_state(raw).frames_seen == len(frames)
+    write_calibration(folder / os.fsdecode(b"camera-\xff.yml"), 32, 24)
+    assert rgbdgmm.createBackgroundSubtractorRGBD(calibration=os.fsdecode(b"camera-\xff.yml")).getBackendName()
 
 
 def path_calls(frames):
