@@ -337,10 +337,26 @@ inline bool compare_mixture(const MixtureState& a, const MixtureState& b, const 
     return ok;
 }
 
-/// Whole model, field by field (frames_seen is the front end's, not compared).
-inline bool compare_state(const State& a, const State& b, std::string& report)
+/// What compare_state compares besides the planes: the policy record too,
+/// or not (two policies that differ only in their colour layout, whose
+/// models must hold the same bytes, record different layouts).
+enum class PolicyRecord { compared, not_compared };
+
+/// Whole model, field by field: every plane, frames_seen (the clock of the
+/// automatic learning rate) and, unless told otherwise, the policy record.
+inline bool compare_state(const State& a, const State& b, std::string& report,
+                          PolicyRecord policy = PolicyRecord::compared)
 {
-    bool ok = compare_mixture(a.colour, b.colour, "colour", report);
+    bool ok = true;
+    if (a.frames_seen != b.frames_seen) {
+        report += "frames_seen: expected " + std::to_string(a.frames_seen) + ", got " + std::to_string(b.frames_seen) + "\n";
+        ok = false;
+    }
+    if (policy == PolicyRecord::compared && a.policy != b.policy) {
+        report += "policy: expected " + a.policy.describe() + ", got " + b.policy.describe() + "\n";
+        ok = false;
+    }
+    ok &= compare_mixture(a.colour, b.colour, "colour", report);
     ok &= compare_mixture(a.depth, b.depth, "depth", report);
     const int w = a.colour.width > 0 ? a.colour.width : 1;
     const int plane = static_cast<int>(a.fusion_counter.size());

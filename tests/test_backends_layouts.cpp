@@ -33,7 +33,8 @@ std::string layout_difference(int w, int h, int frames)
         b.apply(scene.inputs<B>(), schedule_rate(n));
         std::string report;
         const bool same_result = compare_result(a.result(), b.result(), report);
-        const bool same_state = compare_state(a.state(), b.state(), report);
+        // The same model bytes and clock; the policy records name different layouts.
+        const bool same_state = compare_state(a.state(), b.state(), report, PolicyRecord::not_compared);
         if (!same_result || !same_state)
             return policy_name<A>() + " and " + policy_name<B>() + " differ at frame " + std::to_string(n) + ":\n" + report;
     }
