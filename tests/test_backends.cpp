@@ -7,6 +7,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -172,6 +173,45 @@ TEST_CASE_TEMPLATE("opencl: the work-group size gives the scalar backend's bytes
     CHECK(runs == 2 * 7);
 }
 
+/// What the OpenCL backend's defaults are on a GPU, asked for on any device:
+/// one pixel per work-item and atomic nearest-sample passes. (The driver's
+/// work-group size, a GPU's third default, no option asks for on a CPU
+/// device: work_group_size = 0 there is the engine's 64.)
+struct OpenCLGpuDefaults : BackendCase<OpenCLBackend> {
+    static OpenCLBackend::Options options()
+    {
+        OpenCLBackend::Options o{};
+        o.lanes = 1;
+        o.work_group_size = 0;
+        o.nearest_sample = OpenCLBackend::NearestSample::atomic;
+        return o;
+    }
+    static std::string name() { return "opencl(GPU defaults: 1 lane, atomic nearest)"; }
+};
+
+// PoCL's own defaults run everywhere else; here the ones a GPU gets, so that
+// they run on this project's CPU device too (registration with them:
+// test_registration_backends). 32x6 and 16x7 would take 16 and 8 lanes.
+TEST_CASE_TEMPLATE("opencl: the GPU defaults give the scalar backend's bytes", Case, OpenCLGpuDefaults)
+{
+    const auto t0 = std::chrono::steady_clock::now();
+    using P = Policy<Mixtures<3>, ColourBgr8, Depth16>;
+    OpenCLBackend::Engine<P> engine(32, 6, 32, 6, Case::options());
+    CHECK(engine.lanes() == 1);
+    CHECK(engine.nearest_sample() == OpenCLBackend::NearestSample::atomic);
+    int runs = 0;
+    auto one = [&](auto tag) {
+        using Q = typename decltype(tag)::type;
+        runs += cross_check_scene<Case, Q>(32, 6, 120);
+        runs += adversarial_run<Case, Q>(16, 7);
+    };
+    for_each_layout<3>(one);
+    if constexpr (!sanitizing) for_each_layout<5>(one);
+    CHECK(runs == 2 * (sanitizing ? 7 : 14));
+    CHECK(cross_check_scene<Case, Policy<Mixtures<5>, ColourBgr8, Depth16>>(640, 480, sanitizing ? 4 : 20));
+    MESSAGE(Case::name() << ": " << seconds_since(t0) << " s");
+}
+
 TEST_CASE("opencl: the work-group size is 64 on a CPU device, the driver's on a GPU, or as asked")
 {
     using P = Policy<Mixtures<3>, ColourBgr8, Depth16>;
@@ -327,8 +367,51 @@ TEST_CASE("opencl: RGBDGMM_OPENCL_DEVICE picks by P:D, index or name, and says w
     CHECK(opencl::choose_device(-1, -1).id == devices.back().id);
     setenv("RGBDGMM_OPENCL_DEVICE", std::to_string(devices.back().index).c_str(), 1);
     CHECK(opencl::choose_device(-1, -1).id == devices.back().id);
-    setenv("RGBDGMM_OPENCL_DEVICE", devices.back().name.substr(0, 6).c_str(), 1);
-    CHECK(opencl::choose_device(-1, -1).id != nullptr);
+    // By part of its name, in any case: the first device (list order) whose
+    // "platform / name" holds it, as the README says; an engine made then
+    // runs on that device and gives the scalar backend's bytes.
+    auto lower = [](std::string t) {
+        for (char& c : t) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+        return t;
+    };
+    auto first_holding = [&](const std::string& part) {
+        for (const opencl::DeviceInfo& d : devices)
+            if (lower(d.platform_name + " / " + d.name).find(lower(part)) != std::string::npos) return d;
+        FAIL("no device's name holds '" << part << "'");
+        return devices.front();
+    };
+    auto upper = [](std::string t) {
+        for (char& c : t) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+        return t;
+    };
+    for (const std::string& part : {devices.back().name.substr(0, 6), upper(devices.back().name),
+                                    devices.back().platform_name + " / " + devices.back().name}) {
+        CAPTURE(part);
+        const opencl::DeviceInfo named = first_holding(part);
+        setenv("RGBDGMM_OPENCL_DEVICE", part.c_str(), 1);
+        const opencl::DeviceInfo chosen = opencl::choose_device(-1, -1);
+        CHECK(chosen.id == named.id);
+        CHECK(chosen.index == named.index);
+        CHECK(lower(chosen.platform_name + " / " + chosen.name).find(lower(part)) != std::string::npos);
+        using P = Policy<Mixtures<3>, ColourBgr8, Depth16>;
+        OpenCLBackend::Engine<P> on_named(16, 7, 16, 7);
+        CHECK(on_named.device().id == named.id);
+        EngineRunner<P, ScalarBackend> ref(16, 7);
+        Result got = make_result<P>(16, 7);
+        Scene scene(16, 7);
+        scene.render(3);
+        const FrameParams fp = derive_frame_params(Params{}, -1.0, 1);
+        ref.apply(scene.inputs<P>(), fp);
+        on_named.process(scene.inputs<P>(), fp, got);
+        std::string report;
+        CHECK_MESSAGE(compare_result(ref.result(), got, report), report);
+        CHECK_MESSAGE(compare_state(ref.state(), on_named.state(), report), report);
+    }
+    // The full name of the last device picks it (where no earlier device has that name too).
+    setenv("RGBDGMM_OPENCL_DEVICE", (devices.back().platform_name + " / " + devices.back().name).c_str(), 1);
+    const opencl::DeviceInfo by_full_name = opencl::choose_device(-1, -1);
+    CHECK(by_full_name.name == devices.back().name);
+    CHECK(by_full_name.platform_name == devices.back().platform_name);
     setenv("RGBDGMM_OPENCL_DEVICE", "no such device anywhere", 1);
     CHECK_THROWS_WITH_AS(opencl::choose_device(-1, -1), doctest::Contains("matches no OpenCL device"), std::runtime_error);
     if (old)

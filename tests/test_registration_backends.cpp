@@ -159,17 +159,35 @@ struct OpenCLNearest : BackendCase<OpenCLBackend> {
         return How == OpenCLBackend::NearestSample::atomic ? "opencl(atomic nearest)" : "opencl(banded nearest)";
     }
 };
+/// What the OpenCL backend's defaults are on a GPU, asked for on any device:
+/// one pixel per work-item and atomic nearest-sample passes (the driver's
+/// work-group size, a GPU's third default, no option asks for on a CPU
+/// device).
+struct OpenCLGpuDefaults : BackendCase<OpenCLBackend> {
+    static OpenCLBackend::Options options()
+    {
+        OpenCLBackend::Options o{};
+        o.lanes = 1;
+        o.nearest_sample = OpenCLBackend::NearestSample::atomic;
+        return o;
+    }
+    static std::string name() { return "opencl(GPU defaults: 1 lane, atomic nearest)"; }
+};
 using BothNearestPasses = std::tuple<OpenCLNearest<OpenCLBackend::NearestSample::atomic>,
                                      OpenCLNearest<OpenCLBackend::NearestSample::banded>>;
 
 }  // namespace
 
 // The other checks run the device's choice (banded on a CPU device such as
-// PoCL, atomic on a GPU): here both, whatever the device.
-TEST_CASE("registration on OpenCL, atomic and banded nearest-sample passes: each equals the scalar reference")
+// PoCL, atomic on a GPU): here both, whatever the device, and a GPU's
+// defaults (one lane too: the Kinect size would take 16 on PoCL).
+TEST_CASE("registration on OpenCL, atomic and banded nearest-sample passes, GPU defaults: each equals the scalar reference")
 {
     both_orders_both_fills<Fused16, BothNearestPasses>(odd_calibration(), 80, "odd");
     both_orders_both_fills<Fused16, BothNearestPasses>(kinect_v1_calibration(), sanitizing ? 4 : 30, "kinect");
+    // One lane at 640x480 is PoCL's slowest: fewer Kinect frames for it.
+    both_orders_both_fills<Fused16, std::tuple<OpenCLGpuDefaults>>(odd_calibration(), 80, "odd");
+    both_orders_both_fills<Fused16, std::tuple<OpenCLGpuDefaults>>(kinect_v1_calibration(), sanitizing ? 2 : 8, "kinect");
     const opencl::DeviceInfo device = opencl::choose_device(-1, -1);
     OpenCLBackend::Engine<Fused16> chosen(8, 6, 8, 6);
     CHECK(chosen.nearest_sample() ==
