@@ -1,7 +1,8 @@
 // The colour mixture against OpenCV's own cv::BackgroundSubtractorMOG2 on a
 // real clip, both with MOG2's defaults (shadows on) and with shadows off:
 // every mask byte of every frame, and getBackgroundImage() against
-// background_colour(), must be equal. A case whose clip is absent reports
+// background_colour() (after every frame for the README's claim), must be
+// equal. A case whose clip is absent reports
 // SKIP (tests/skip.hpp); the program's other cases still run.
 #pragma once
 
@@ -17,7 +18,9 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <thread>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "rgbdgmm/opencv.hpp"
@@ -69,9 +72,11 @@ void layout_frames(const cv::Mat& bgr, cv::Mat& theirs, cv::Mat& ours)
 }
 
 /// Runs both subtractors over every frame `next` gives (false = no more) and
-/// requires equal masks on every frame and equal background images every
-/// `background_every` frames and after the last. Returns the frame count.
-/// Colour: the layout the segmenter reads (layout_frames).
+/// requires equal masks on every frame and equal background images (in
+/// place, row by row with memcmp) after every `background_every`-th frame
+/// and after the last. OpenCV's side runs on a second thread beside ours
+/// (the background images cost more than the frames). Returns the frame
+/// count. Colour: the layout the segmenter reads (layout_frames).
 template <class Colour = rgbdgmm::ColourBgr8>
 int require_identical(const std::function<bool(cv::Mat&)>& next, bool shadows, int background_every, const char* name)
 {
@@ -81,34 +86,43 @@ int require_identical(const std::function<bool(cv::Mat&)>& next, bool shadows, i
     rgbdgmm::Params params;  // the same defaults, by name
     params.colour.detectShadows = shadows;
     std::unique_ptr<rgbdgmm::Segmenter<P, rgbdgmm::ScalarBackend>> ours;
-    cv::Mat frame, their_frame, our_frame, their_mask, their_background;
+    cv::Mat frame, next_frame, their_frame, our_frame, their_mask, their_background;
+    rgbdgmm::Plane<std::uint8_t> our_background;
     long foreground = 0, shadow = 0;
     int n = 0;
-    auto compare_backgrounds = [&] {
-        theirs->getBackgroundImage(their_background);
-        const std::string diff = first_difference(rgbdgmm::to_mat(ours->background_colour()), their_background);
-        INFO(name << (shadows ? ", shadows on" : ", shadows off") << ", background after frame " << n - 1 << ": " << diff);
-        REQUIRE(diff.empty());
-    };
-    for (; next(frame); ++n) {
+    bool more = next(frame);
+    for (; more; ++n) {
         if (!ours) ours = std::make_unique<rgbdgmm::Segmenter<P, rgbdgmm::ScalarBackend>>(frame.cols, frame.rows, params);
         layout_frames<Colour>(frame, their_frame, our_frame);
-        theirs->apply(their_frame, their_mask);
+        more = next(next_frame);  // the last frame's background is always compared
+        const bool background = (n + 1) % background_every == 0 || !more;
+        std::thread opencv([&] {
+            theirs->apply(their_frame, their_mask);
+            if (background) theirs->getBackgroundImage(their_background);
+        });
         const rgbdgmm::ImageView view = rgbdgmm::ImageView::of<Colour>(our_frame.ptr(), our_frame.cols, our_frame.rows,
                                                                        static_cast<std::ptrdiff_t>(our_frame.step[0]));
         const cv::Mat mask = rgbdgmm::to_mat(ours->apply(view).fused_mask);
+        if (background) our_background = ours->background_colour();
+        opencv.join();
         const std::string diff = first_difference(mask, their_mask);
         INFO(name << (shadows ? ", shadows on" : ", shadows off") << ", mask of frame " << n << ": " << diff);
         REQUIRE(diff.empty());
         foreground += cv::countNonZero(their_mask == 255);
         shadow += cv::countNonZero(their_mask == 127);
-        if ((n + 1) % background_every == 0) compare_backgrounds();
+        if (background) {
+            const std::string bg_diff = first_difference(rgbdgmm::to_mat(our_background), their_background);
+            INFO(name << (shadows ? ", shadows on" : ", shadows off") << ", background after frame " << n << ": " << bg_diff);
+            REQUIRE(bg_diff.empty());
+        }
+        std::swap(frame, next_frame);
     }
     REQUIRE(n > 0);
-    if (n % background_every != 0) compare_backgrounds();
-    std::printf("OpenCV MOG2 on %s, %s, shadows %s: %d frames, masks and background images identical "
+    std::printf("OpenCV MOG2 on %s, %s, shadows %s: %d frames, masks identical, background images identical %s "
                 "(%ld foreground, %ld shadow pixels)\n",
-                name, Colour::name, shadows ? "on" : "off", n, foreground, shadow);
+                name, Colour::name, shadows ? "on" : "off", n,
+                background_every == 1 ? "after every frame" : ("every " + std::to_string(background_every) + " frames").c_str(),
+                foreground, shadow);
     // A clip where nothing moves would agree trivially.
     CHECK(foreground > 0);
     if (shadows) CHECK(shadow > 0);

@@ -20,7 +20,7 @@ TEST_CASE("identical to cv::BackgroundSubtractorMOG2 on Wallflower WavingTrees, 
                 REQUIRE_MESSAGE(!f.empty(), (dir + name));
                 return true;
             },
-            shadows, 50, "WavingTrees");
+            shadows, 1, "WavingTrees");
         CHECK(frames == 287);
     }
 }

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <functional>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace {
@@ -29,7 +30,10 @@ void require_same(const cv::Mat& ours, const cv::Mat& theirs, const std::string&
 }
 
 /// OpenCV's MOG2 and the drop-in on every backend, configured alike, over
-/// the first `frames` frames of vtest.avi (grey: converted to CV_8UC1).
+/// the first `frames` frames of vtest.avi (all 795 where `frames` is
+/// whole_clip; grey: converted to CV_8UC1): every mask and, after every
+/// frame, every background image, compared row by row with memcmp.
+constexpr int whole_clip = -1;
 void agree_on_vtest(const char* name, const Configure& configure, int frames, double learning_rate = -1,
                     bool grey = false)
 {
@@ -39,31 +43,45 @@ void agree_on_vtest(const char* name, const Configure& configure, int frames, do
     REQUIRE(video.isOpened());
     cv::Ptr<cv::BackgroundSubtractorMOG2> theirs = cv::createBackgroundSubtractorMOG2();
     configure(*theirs);
+    const std::vector<std::string> backends = built();
     std::vector<cv::Ptr<cv::BackgroundSubtractorMOG2>> ours;
-    for (const std::string& b : built()) {
+    for (const std::string& b : backends) {
         ours.push_back(rgbdgmm::createBackgroundSubtractorMOG2(500, 16, true, b));
         configure(*ours.back());
     }
-    cv::Mat frame, their_mask, our_mask, their_bg, our_bg;
+    cv::Mat frame, their_mask, their_bg;
+    std::vector<cv::Mat> our_mask(ours.size()), our_bg(ours.size());
     long foreground = 0;
-    for (int n = 0; n < frames && video.read(frame); ++n) {
+    int n = 0;
+    for (; (frames == whole_clip || n < frames) && video.read(frame); ++n) {
         if (grey) cv::cvtColor(frame, frame, cv::COLOR_BGR2GRAY);
-        theirs->apply(frame, their_mask, learning_rate);
+        // Each subtractor on a thread of its own: the background images cost
+        // more than the frames, and the objects share nothing.
+        std::vector<std::thread> running;
+        running.emplace_back([&] {
+            theirs->apply(frame, their_mask, learning_rate);
+            theirs->getBackgroundImage(their_bg);
+        });
+        for (std::size_t b = 0; b < ours.size(); ++b)
+            running.emplace_back([&, b] {
+                ours[b]->apply(frame, our_mask[b], learning_rate);
+                ours[b]->getBackgroundImage(our_bg[b]);
+            });
+        for (std::thread& t : running) t.join();
         foreground += cv::countNonZero(their_mask == 255);
-        const bool background = (n + 1) % 50 == 0 || n + 1 == frames;
-        if (background) theirs->getBackgroundImage(their_bg);
         for (std::size_t b = 0; b < ours.size(); ++b) {
-            ours[b]->apply(frame, our_mask, learning_rate);
-            require_same(our_mask, their_mask, std::string(name) + " on " + built()[b] + ", mask of frame " + std::to_string(n));
-            if (background) {
-                ours[b]->getBackgroundImage(our_bg);
-                require_same(our_bg, their_bg, std::string(name) + " on " + built()[b] + ", background after frame " +
-                                                   std::to_string(n));
-            }
+            const std::string diff = mog2::first_difference(our_mask[b], their_mask);
+            const std::string bg_diff = diff.empty() ? mog2::first_difference(our_bg[b], their_bg) : std::string();
+            if (!diff.empty() || !bg_diff.empty())
+                FAIL(name << " on " << backends[b] << ", " << (diff.empty() ? "background after" : "mask of")
+                          << " frame " << n << ": " << (diff.empty() ? bg_diff : diff));
         }
     }
+    CHECK(n == (frames == whole_clip ? 795 : frames));
     CHECK(foreground > 0);
-    std::printf("%s: %d frames of vtest.avi identical to OpenCV's MOG2 on %zu backends\n", name, frames, ours.size());
+    std::printf("%s: %d frames of vtest.avi, masks and background images after every frame identical to OpenCV's "
+                "MOG2 on %zu backends\n",
+                name, n, ours.size());
 }
 
 /// A cv::Mat over a cross-check scene's current frame (no copy).
@@ -120,7 +138,7 @@ void require_same_getters(const cv::BackgroundSubtractorMOG2& a, const cv::Backg
 
 TEST_CASE("MOG2Subtractor: identical to OpenCV's MOG2 on vtest.avi on every backend")
 {
-    agree_on_vtest("defaults", [](cv::BackgroundSubtractorMOG2&) {}, 200);
+    agree_on_vtest("defaults", [](cv::BackgroundSubtractorMOG2&) {}, whole_clip);
     agree_on_vtest("history 50", [](cv::BackgroundSubtractorMOG2& m) { m.setHistory(50); }, 80);
     agree_on_vtest("varThreshold 25", [](cv::BackgroundSubtractorMOG2& m) { m.setVarThreshold(25); }, 80);
     agree_on_vtest("shadows off", [](cv::BackgroundSubtractorMOG2& m) { m.setDetectShadows(false); }, 80);
