@@ -2,6 +2,7 @@
 
 #include <rgbdgmm/backend_list.hpp>
 #include <rgbdgmm/backends/all.hpp>
+#include <rgbdgmm/file_check.hpp>
 #include <rgbdgmm/fusion_list.hpp>
 #include <rgbdgmm/opencv/calibration.hpp>
 #include <rgbdgmm/opencv/detail/any_model.hpp>
@@ -24,19 +25,6 @@ std::string fusions_text()
     std::string s;
     for (const std::string& n : rgbdgmm::fusion_rule_names<rgbdgmm::BuiltInFusionRules>()) s += (s.empty() ? "" : ", ") + n;
     return s;
-}
-
-/// What a path that exists but is no regular file is, for a message.
-const char* file_kind(const fs::file_status& st)
-{
-    switch (st.type()) {
-    case fs::file_type::directory: return "a folder";
-    case fs::file_type::character: return "a character device";
-    case fs::file_type::block: return "a block device";
-    case fs::file_type::fifo: return "a pipe";
-    case fs::file_type::socket: return "a socket";
-    default: return "not a file";
-    }
 }
 
 constexpr guint max_group_timeout_ms = 3600000;  // an hour: far beyond any frame interval
@@ -291,14 +279,10 @@ std::optional<rgbdgmm::Calibration> load_calibration(const std::string& path)
 {
     if (path.empty()) return std::nullopt;
     // In the words of the library's readers: a folder or a device is no missing file.
-    std::error_code ec;
-    const fs::file_status st = fs::status(path, ec);
-    if (!fs::exists(st))
-        throw ElementError(ErrorKind::read,
-                           "rgbdgmm: property calibration '" + path + "': does not exist (no such file)");
-    if (!fs::is_regular_file(st))
-        throw ElementError(ErrorKind::read, "rgbdgmm: property calibration '" + path + "': is not a regular file (" +
-                                                file_kind(st) + "); expected a calibration YAML file");
+    const std::string problem = rgbdgmm::detail::input_file_problem(path);
+    if (!problem.empty())
+        throw ElementError(ErrorKind::read, "rgbdgmm: property calibration '" + path + "': " + problem +
+                                                "; expected a calibration YAML file");
     rgbdgmm::Calibration c;
     try {
         c = rgbdgmm::read_calibration(path);
