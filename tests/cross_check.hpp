@@ -103,12 +103,16 @@ public:
                 d16[x] = hole ? std::uint16_t{0} : static_cast<std::uint16_t>(std::lround(mm));
                 if (!hole)
                     d32[x] = mm * 0.001f;
-                else if (r % 4u == 0u)
+                else if (r % 6u == 0u)
                     d32[x] = std::numeric_limits<float>::quiet_NaN();
-                else if (r % 4u == 1u)
+                else if (r % 6u == 1u)
                     d32[x] = -1.0f;
-                else if (r % 4u == 2u)
+                else if (r % 6u == 2u)
                     d32[x] = std::numeric_limits<float>::infinity();
+                else if (r % 6u == 3u)
+                    d32[x] = 1e-42f;  // a denormal: below 1 mm once converted, no reading
+                else if (r % 6u == 4u)
+                    d32[x] = 0.0004f;  // 0.4 mm, likewise
                 else
                     d32[x] = 0.0f;
             }
