@@ -117,6 +117,22 @@ struct Broken {
 
 }  // namespace
 
+/// Each layout's scene (w x h, `frames` frames) and adversarial models
+/// through Case, at M = 3 and, with AlsoFive, M = 5: the runs that agreed.
+template <class Case, bool AlsoFive>
+int every_layout_agrees(int w, int h, int frames)
+{
+    int runs = 0;
+    auto one = [&](auto tag) {
+        using P = typename decltype(tag)::type;
+        runs += cross_check_scene<Case, P>(w, h, frames);
+        runs += adversarial_run<Case, P>(16, 7);
+    };
+    for_each_layout<3>(one);
+    if constexpr (AlsoFive) for_each_layout<5>(one);
+    return runs;
+}
+
 /// The OpenCL backend with the mixture stages at `Lanes` pixels per work-item.
 template <int Lanes>
 struct OpenCLLanes : BackendCase<OpenCLBackend> {
@@ -136,15 +152,7 @@ TEST_CASE_TEMPLATE("opencl: lane vectors in the mixture stages give the scalar b
 {
     // 32x6 and 16x7 divide by 16, so each count runs as asked; every
     // layout, the adversarial models (ties, clamps, denormals) included.
-    int runs = 0;
-    auto one = [&](auto tag) {
-        using P = typename decltype(tag)::type;
-        runs += cross_check_scene<Case, P>(32, 6, 120);
-        runs += adversarial_run<Case, P>(16, 7);
-    };
-    for_each_layout<3>(one);
-    if constexpr (!sanitizing) for_each_layout<5>(one);
-    CHECK(runs == 2 * (sanitizing ? 7 : 14));
+    CHECK(every_layout_agrees<Case, !sanitizing>(32, 6, 120) == 2 * (sanitizing ? 7 : 14));
 }
 
 /// The OpenCL backend with every launch in work-groups of `Size` work-items.
@@ -163,14 +171,7 @@ struct OpenCLWorkGroup : BackendCase<OpenCLBackend> {
 // PoCL, the driver's on a GPU); one work-item per group is the other end.
 TEST_CASE_TEMPLATE("opencl: the work-group size gives the scalar backend's bytes", Case, OpenCLWorkGroup<1>)
 {
-    int runs = 0;
-    auto one = [&](auto tag) {
-        using P = typename decltype(tag)::type;
-        runs += cross_check_scene<Case, P>(37, 19, 60);
-        runs += adversarial_run<Case, P>(16, 7);
-    };
-    for_each_layout<3>(one);
-    CHECK(runs == 2 * 7);
+    CHECK(every_layout_agrees<Case, false>(37, 19, 60) == 2 * 7);
 }
 
 /// What the OpenCL backend's defaults are on a GPU, asked for on any device:
@@ -199,15 +200,7 @@ TEST_CASE_TEMPLATE("opencl: the GPU defaults give the scalar backend's bytes", C
     OpenCLBackend::Engine<P> engine(32, 6, 32, 6, Case::options());
     CHECK(engine.lanes() == 1);
     CHECK(engine.nearest_sample() == OpenCLBackend::NearestSample::atomic);
-    int runs = 0;
-    auto one = [&](auto tag) {
-        using Q = typename decltype(tag)::type;
-        runs += cross_check_scene<Case, Q>(32, 6, 120);
-        runs += adversarial_run<Case, Q>(16, 7);
-    };
-    for_each_layout<3>(one);
-    if constexpr (!sanitizing) for_each_layout<5>(one);
-    CHECK(runs == 2 * (sanitizing ? 7 : 14));
+    CHECK(every_layout_agrees<Case, !sanitizing>(32, 6, 120) == 2 * (sanitizing ? 7 : 14));
     CHECK(cross_check_scene<Case, Policy<Mixtures<5>, ColourBgr8, Depth16>>(640, 480, sanitizing ? 4 : 20));
     MESSAGE(Case::name() << ": " << seconds_since(t0) << " s");
 }
