@@ -186,6 +186,48 @@ endif()
 add_test(NAME lane_widths COMMAND ${CMAKE_COMMAND} "-DPROGRAMS=${lane_digests}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/compile/same_output.cmake)
 
+# The lane ABI (kernel/compat.h's lane namespace): lane_abi/side.cpp built one
+# lane wide for the x86-64 baseline and with this CPU's own lanes
+# (-march=native), linked into one program, each side giving the reference
+# bytes; lane_abi_symbols reads the two objects: no weak function whose code
+# depends on the lane count may be defined in both (the probe, the baseline's
+# flags at 4 lanes, tells which functions depend on it).
+set(lane_abi_baseline_flags)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+    set(lane_abi_baseline_flags -march=x86-64)
+endif()
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-march=native RGBDGMM_HAS_MARCH_NATIVE)
+foreach(side IN ITEMS baseline native probe)
+    add_library(lane_abi_${side} OBJECT lane_abi/side.cpp)
+    target_link_libraries(lane_abi_${side} PRIVATE rgbdgmm::threaded)
+    target_include_directories(lane_abi_${side} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+endforeach()
+target_compile_definitions(lane_abi_baseline PRIVATE RGBDGMM_LANES=1 RGBDGMM_LANE_ABI_SIDE=lane_abi_baseline)
+target_compile_definitions(lane_abi_probe PRIVATE RGBDGMM_LANES=4 RGBDGMM_LANE_ABI_SIDE=lane_abi_baseline)
+target_compile_definitions(lane_abi_native PRIVATE RGBDGMM_LANE_ABI_SIDE=lane_abi_native)
+# GCC limits inlining by the growth of the whole translation unit, which the
+# lane count changes: without a limit only a function's own code decides.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    list(APPEND lane_abi_baseline_flags --param=large-unit-insns=1000000000)
+endif()
+target_compile_options(lane_abi_baseline PRIVATE ${lane_abi_baseline_flags})
+target_compile_options(lane_abi_probe PRIVATE ${lane_abi_baseline_flags})
+if(RGBDGMM_HAS_MARCH_NATIVE)
+    target_compile_options(lane_abi_native PRIVATE -march=native)
+endif()
+rgbdgmm_add_test(lane_abi lane_abi/main.cpp $<TARGET_OBJECTS:lane_abi_baseline> $<TARGET_OBJECTS:lane_abi_native>
+    LIBS rgbdgmm::threaded)
+add_dependencies(test_lane_abi lane_abi_probe)
+find_program(RGBDGMM_CXXFILT NAMES c++filt llvm-cxxfilt llvm-cxxfilt-15 DOC "Demangler for the lane_abi_symbols test")
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_NM AND CMAKE_OBJDUMP AND RGBDGMM_CXXFILT AND NOT APPLE AND NOT WIN32)
+    add_test(NAME lane_abi_symbols COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lane_abi/symbols.sh ${CMAKE_NM} ${CMAKE_OBJDUMP}
+        ${RGBDGMM_CXXFILT} $<TARGET_OBJECTS:lane_abi_baseline> $<TARGET_OBJECTS:lane_abi_native>
+        $<TARGET_OBJECTS:lane_abi_probe>)
+else()
+    message(STATUS "rgbdgmm: no nm, objdump or c++filt for ELF objects: no lane_abi_symbols test")
+endif()
+
 # The same canary built with contraction on (-ffp-contract=fast -mfma): the
 # check must find differences, showing it detects fused multiply-adds. Built without
 # rgbdgmm::core's usage requirements, which would put -ffp-contract=off last.

@@ -23,12 +23,15 @@
 
 namespace rgbdgmm {
 
+// The stage functions batch pixels by lanes, and every caller's code (the
+// engines, and through their tags every Segmenter and StreamBatch of them)
+// depends on the lane count: all of it is in kernel/compat.h's lane
+// namespace, so programs mixing lane counts or targets link apart.
+inline namespace RGBDGMM_LANE_ABI {
+
 namespace scalar {
 
 using rgbdgmm::load_depth_mm;
-
-// The mixture stages batch pixels by lanes: see kernel/compat.h's RGBDGMM_LANE_ABI.
-inline namespace RGBDGMM_LANE_ABI {
 
 /// Lane l of a lane vector, read and written (with one lane, the value).
 template <class V>
@@ -179,8 +182,6 @@ void depth_rows(State& s, const FrameInputs& in, const FrameParams& fp, Result& 
     }
 }
 
-}  // namespace RGBDGMM_LANE_ABI
-
 /// The depth evidence in the colour frame's grid: the registered planes when
 /// the depth foreground was registered, else the depth mixture's own output
 /// (same grid).
@@ -324,4 +325,5 @@ struct ScalarBackend {
     };
 };
 
+}  // namespace RGBDGMM_LANE_ABI
 }  // namespace rgbdgmm

@@ -195,6 +195,10 @@ struct Options {
 
 }  // namespace threaded
 
+// The engine runs the scalar stage functions, whose code depends on the lane
+// count: like them it is in the lane namespace (kernel/compat.h).
+inline namespace RGBDGMM_LANE_ABI {
+
 /// Backend tag: worker threads on row bands, running the scalar stage functions.
 struct ThreadedBackend {
     static constexpr const char* name = "threaded";
@@ -384,4 +388,5 @@ struct ThreadedBackend {
     };
 };
 
+}  // namespace RGBDGMM_LANE_ABI
 }  // namespace rgbdgmm
