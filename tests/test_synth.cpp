@@ -419,6 +419,9 @@ TEST_CASE("synth: true depth camouflage puts its panel 0.5-2 sigma_z in front of
     for (const char* name : {"wall_panel", "double_camouflage", "panel_light_switch"}) {
         CAPTURE(name);
         CHECK(check_panel_band(make_preset(name)) > 30);
+    }
+    for (const char* name : {"wall_panel", "double_camouflage", "panel_light_switch", "near_colour_panel"}) {
+        CAPTURE(name);
         for (std::uint64_t seed = 1; seed <= 6; ++seed) {
             CAPTURE(seed);
             CHECK(check_panel_band(make_family_scene(name, seed)) > 5);
@@ -430,7 +433,7 @@ TEST_CASE("synth: panels differ from the wall in hue, or wear its paint where ca
 {
     for (std::uint64_t seed = 1; seed <= 10; ++seed) {
         CAPTURE(seed);
-        for (const char* name : {"wall_panel", "double_camouflage", "panel_light_switch"}) {
+        for (const char* name : {"wall_panel", "double_camouflage", "panel_light_switch", "near_colour_panel"}) {
             const SceneDescription d = make_family_scene(name, seed);
             const Vec3 wall = d.materials[static_cast<std::size_t>(d.room.back)].base;
             const Prop& panel = d.props.back();
@@ -440,6 +443,9 @@ TEST_CASE("synth: panels differ from the wall in hue, or wear its paint where ca
                 CHECK(m.base.x == wall.x);
                 CHECK(m.base.y == wall.y);
                 CHECK(m.base.z == wall.z);
+            } else if (std::string(name) == "near_colour_panel") {
+                CHECK(detail::seen_hue_angle(m.base, wall) >= 0.05);
+                CHECK(detail::seen_hue_angle(m.base, wall) < 0.14);
             } else {
                 CHECK(detail::seen_hue_angle(m.base, wall) >= 0.14);
             }
@@ -459,7 +465,8 @@ TEST_CASE("synth: the randomised family is a pure function of (category, seed)")
         const Scene other(cfg, make_family_scene(c, 4));
         const SceneDescription& d = a.description();
         CHECK(d.warmup_frames == 60);
-        CHECK(a.frame_count() == 160);
+        const bool dims = c == "dimming" || c == "tinted_dimming" || c == "dim_shadows";
+        CHECK(a.frame_count() == (dims ? 230 : 160));
         const SyntheticFrame fa = a.render(120), fb = b.render(120), fo = other.render(120);
         CHECK(fa.bgr == fb.bgr);
         CHECK(fa.depth_mm == fb.depth_mm);
@@ -472,4 +479,71 @@ TEST_CASE("synth: the randomised family is a pure function of (category, seed)")
         }
     }
     CHECK_THROWS_AS(make_family_scene("no_such_category", 1), std::invalid_argument);
+}
+
+TEST_CASE("synth: colour_noise sets the sensor's grey-level noise")
+{
+    // A bare room (no curtain to sway) before its panel appears, at a fixed
+    // exposure: two frames differ by their noise alone. Measured where the image is near mid-grey (the
+    // level colour_noise_at_mid_grey speaks of), in both noise models.
+    CHECK(colour_noise_at_mid_grey() == doctest::Approx(2.62).epsilon(0.01));
+    auto spread = [](double levels, bool in_levels) {
+        SceneDescription d = make_family_scene("near_colour_panel", 1);
+        d.colour_noise = levels / colour_noise_at_mid_grey();
+        d.colour_noise_in_levels = in_levels;
+        d.auto_exposure = false;
+        SceneConfig cfg;
+        cfg.width = 64;
+        cfg.height = 48;
+        const Scene scene(cfg, d);
+        const SyntheticFrame a = scene.render(10), b = scene.render(11);
+        double sum = 0.0;
+        int n = 0;
+        for (std::size_t i = 0; i < a.bgr.size(); ++i) {
+            if (a.bgr[i] < 70 || a.bgr[i] > 150) continue;
+            const double diff = static_cast<double>(a.bgr[i]) - static_cast<double>(b.bgr[i]);
+            sum += diff * diff;
+            ++n;
+        }
+        REQUIRE(n > 500);
+        return std::sqrt(sum / (2.0 * n));  // two frames' independent noise
+    };
+    for (bool in_levels : {false, true}) {
+        CAPTURE(in_levels);
+        // 1 level, plus the 8-bit rounding's 1/12 level^2
+        CHECK(spread(1.0, in_levels) == doctest::Approx(std::sqrt(1.0 + 1.0 / 12.0)).epsilon(0.2));
+        CHECK(spread(4.0, in_levels) == doctest::Approx(std::sqrt(16.0 + 1.0 / 12.0)).epsilon(0.2));
+    }
+}
+
+TEST_CASE("synth: the dimming categories dim to 0.3-0.7 twice, the tinted one with the warm lamp on meanwhile")
+{
+    for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+        CAPTURE(seed);
+        for (const char* name : {"dimming", "tinted_dimming", "dim_shadows"}) {
+            CAPTURE(name);
+            const SceneDescription d = make_family_scene(name, seed);
+            const Light& dimmed = d.lights[std::string(name) == "dim_shadows" ? 3 : 0];
+            int dims = 0;
+            double previous = 1.0;
+            for (int f = 0; f < d.default_frames; ++f) {
+                const double v = dimmed.schedule.level(f);
+                if (v < 1.0 && previous == 1.0) {
+                    CHECK(v >= 0.3);
+                    CHECK(v <= 0.7);
+                    ++dims;
+                }
+                const double lamp = d.lights[2].schedule.level(f);
+                if (std::string(name) == "tinted_dimming")
+                    CHECK((lamp > 0.0) == (v < 1.0));
+                else
+                    CHECK(lamp == d.lights[2].schedule.level(0));  // the lamp as it always is
+                previous = v;
+            }
+            CHECK(dims == 2);
+            CHECK(dimmed.schedule.level(d.default_frames - 1) == 1.0);
+            CHECK(d.colour_noise * colour_noise_at_mid_grey() >= 1.0);
+            CHECK(d.colour_noise * colour_noise_at_mid_grey() <= 4.0);
+        }
+    }
 }

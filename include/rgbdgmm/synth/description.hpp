@@ -203,6 +203,13 @@ struct SceneDescription {
     Rig rig;
     bool auto_exposure = true;
     double exposure = 1.0;  ///< fixed gain when auto_exposure is off
+    /// Scales the colour sensor's shot and read noise together: 1 gives
+    /// about 2.6 grey levels at mid-grey (colour_noise_at_mid_grey).
+    double colour_noise = 1.0;
+    /// Adds the noise in grey levels after the encoding, the same at every
+    /// brightness (colour_noise_at_mid_grey levels), instead of in linear
+    /// light before it: a simpler camera model some renderers use.
+    bool colour_noise_in_levels = false;
     RoiRect roi;
 
     int add_material(const Material& m)

@@ -10,9 +10,11 @@
 //       }
 //
 // A description is a pure function of (category, seed). Every scene starts
-// with 60 background-only frames, then 100 frames with foreground.
+// with 60 background-only frames, then 100 frames with foreground (170 in
+// the categories whose lights dim twice).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
@@ -21,6 +23,7 @@
 
 #include "rgbdgmm/synth/description.hpp"
 #include "rgbdgmm/synth/presets.hpp"
+#include "rgbdgmm/synth/scene.hpp"
 
 namespace rgbdgmm {
 namespace synth {
@@ -39,10 +42,21 @@ namespace synth {
 ///                       can trust colour wherever depth is within its noise
 ///   shadows             a bright low side light throwing hard shadows of 1-2
 ///                       walkers
+/// and, each with a colour sensor noise of 1-4 grey levels at mid-grey (in
+/// linear light or in grey levels, with or without auto-exposure) and the
+/// room's surfaces dark, mid or bright (reflectances scaled by 0.2-1.5):
+///   dimming             1-2 walkers while the ceiling lights dim twice, to
+///                       0.3-0.7 of their level for 40-55 frames each
+///   tinted_dimming      the same under cool ceiling lights, with the warm
+///                       lamp switched on while they are dimmed
+///   dim_shadows         shadows, with the side light dimming twice
+///   near_colour_panel   wall_panel with the panel's hue 3-8 degrees from
+///                       the wall's: depth camouflage, colour nearly so
 inline std::vector<std::string> family_categories()
 {
     return {"ordinary",          "illumination",       "colour_camouflage", "near_wall",
-            "wall_panel",        "double_camouflage",  "panel_light_switch", "shadows"};
+            "wall_panel",        "double_camouflage",  "panel_light_switch", "shadows",
+            "dimming",           "tinted_dimming",     "dim_shadows",        "near_colour_panel"};
 }
 
 namespace detail {
@@ -81,6 +95,60 @@ inline Vec3 random_colour(Draws& r, Vec3 avoid, double min_angle)
     for (;;) {
         const Vec3 c(r.uniform(0.04, 0.65), r.uniform(0.04, 0.65), r.uniform(0.04, 0.65));
         if (seen_hue_angle(c, avoid) >= min_angle) return c;
+    }
+}
+
+/// A random reflectance near `near` (each channel within +-25 %, then the
+/// whole scaled by 0.8-1.2) whose seen hue is lo..hi radians from it.
+inline Vec3 random_colour_near(Draws& r, Vec3 near, double lo, double hi)
+{
+    for (;;) {
+        const double k = r.uniform(0.8, 1.2);
+        Vec3 c(near.x * r.uniform(0.75, 1.25), near.y * r.uniform(0.75, 1.25), near.z * r.uniform(0.75, 1.25));
+        c = c * k;
+        const double angle = seen_hue_angle(c, near);
+        if (angle >= lo && angle < hi) return c;
+    }
+}
+
+/// The colour camera: noise of 1-4 grey levels at mid-grey, added in linear
+/// light or in grey levels, with or without auto-exposure.
+inline void random_sensor_noise(SceneDescription& d, Draws& r)
+{
+    d.colour_noise = r.uniform(1.0, 4.0) / colour_noise_at_mid_grey();
+    d.colour_noise_in_levels = r.chance(0.5);
+    d.auto_exposure = r.chance(0.5);
+}
+
+/// Dark, mid or bright surfaces: every material so far (the room's) scaled
+/// by 0.2-0.35, 0.6-1.0 or 1.2-1.5, no reflectance above 0.9.
+inline void random_surfaces(SceneDescription& d, Draws& r)
+{
+    static const double lo[] = {0.2, 0.6, 1.2}, hi[] = {0.35, 1.0, 1.5};
+    const int tier = r.integer(0, 2);
+    const double k = r.uniform(lo[tier], hi[tier]);
+    auto scale = [k](Vec3 c) {
+        return Vec3(std::min(c.x * k, 0.9), std::min(c.y * k, 0.9), std::min(c.z * k, 0.9));
+    };
+    for (Material& m : d.materials) {
+        m.base = scale(m.base);
+        m.alt = scale(m.alt);
+    }
+}
+
+/// Two dimmings of the lights `which`: to 0.3-0.7 of their level from a
+/// frame in 70-85 for 40-55 frames, back to full for 15-25 frames, then
+/// again. Where `lamp` is set, the lamp (lights[2]) is switched on at
+/// 1-2 while they are dimmed. Ends by frame 220.
+inline void random_dimming(SceneDescription& d, Draws& r, std::vector<std::size_t> which, bool lamp)
+{
+    const int a0 = r.integer(70, 85), a1 = a0 + r.integer(40, 55);
+    const int b0 = a1 + r.integer(15, 25), b1 = b0 + r.integer(40, 55);
+    const double da = r.uniform(0.3, 0.7), db = r.uniform(0.3, 0.7);
+    for (std::size_t i : which) d.lights[i].schedule = steps({{0, 1.0}, {a0, da}, {a1, 1.0}, {b0, db}, {b1, 1.0}});
+    if (lamp) {
+        const double la = r.uniform(1.0, 2.0), lb = r.uniform(1.0, 2.0);
+        d.lights[2].schedule = steps({{0, 0.0}, {a0, la}, {a1, 0.0}, {b0, lb}, {b1, 0.0}});
     }
 }
 
@@ -139,7 +207,7 @@ inline WallPanel random_wall_panel(Draws& r, double back, double sigma_coefficie
     w.centre_y = r.uniform(0.3 + 0.5 * w.height, 1.9 - 0.5 * w.height);
     // Camera depth differences are the offset stretched by up to ~1.3 at the
     // image's corners (the rig looks 10 degrees down): stay inside 0.5-2.
-    w.offset = r.uniform(0.75, 1.5) * sigma_coefficient * back * back;
+    w.offset = r.uniform(0.95, 1.5) * sigma_coefficient * back * back;
     const bool rightwards = r.chance(0.5);
     const double reach = 0.45 * back;  // about the half-width the camera sees
     w.x0 = rightwards ? -reach - 0.5 * w.width : reach + 0.5 * w.width;
@@ -171,11 +239,19 @@ inline SceneDescription make_family_scene(const std::string& category, std::uint
     d.name = category + "#" + std::to_string(seed);
     d.warmup_frames = 60;
     d.default_frames = 160;
-    const bool panel = category == "wall_panel" || category == "double_camouflage" || category == "panel_light_switch";
+    const bool dims = category == "dimming" || category == "tinted_dimming" || category == "dim_shadows";
+    const bool varied = dims || category == "near_colour_panel";  // random sensor noise and surfaces
+    const bool panel = category == "wall_panel" || category == "double_camouflage" ||
+                       category == "panel_light_switch" || category == "near_colour_panel";
     const bool bare = panel || category == "colour_camouflage" || category == "near_wall";
     // Panels: the wall's camera depth (the rig looks 10 degrees down) stays in 2.5-4.5 m.
     const double back = panel ? r.uniform(2.65, 4.3) : r.uniform(2.8, 4.4);
     const RoomMaterials m = base_room(d, back, !bare);
+    if (varied) {
+        random_sensor_noise(d, r);
+        random_surfaces(d, r);
+    }
+    if (dims) d.default_frames = 230;
     const Vec3 wall = d.materials[static_cast<std::size_t>(m.back)].base;
 
     if (category == "ordinary") {
@@ -202,11 +278,23 @@ inline SceneDescription make_family_scene(const std::string& category, std::uint
     } else if (category == "near_wall") {
         d.summary = "a walker brushing the back wall (depth still sees it)";
         random_crossing(d, m, r, random_shirt(d, r, wall), back - r.uniform(0.2, 0.35), 60, 75);
+    } else if (category == "dimming" || category == "tinted_dimming") {
+        const bool tinted = category == "tinted_dimming";
+        d.summary = tinted ? "walkers while cool ceiling lights dim twice and a warm lamp comes on"
+                           : "walkers while the ceiling lights dim twice";
+        if (tinted) d.lights[0].colour = d.lights[1].colour = Vec3(1.40, 1.55, 1.75);
+        const int n = r.integer(1, 2);
+        for (int i = 0; i < n; ++i)
+            random_crossing(d, m, r, random_shirt(d, r, wall), r.uniform(1.4, back - 0.6), 60, 70 + 40 * i);
+        random_dimming(d, r, {0, 1}, tinted);
     } else if (panel) {
         const bool camouflaged = category == "double_camouflage";
         int material;
         if (camouflaged) {
             material = wall_paint(d, m, seed);
+        } else if (category == "near_colour_panel") {
+            const Vec3 base = random_colour_near(r, wall, 0.05, 0.14);
+            material = d.add_material(mat(Pattern::plaster, base, base * 0.92, r.uniform(2.0, 6.0), 0.0, 300 + seed));
         } else {
             static const Pattern patterns[] = {Pattern::plain, Pattern::stripes, Pattern::checker, Pattern::plaster};
             const Vec3 base = random_colour(r, wall, 0.14);
@@ -217,12 +305,15 @@ inline SceneDescription make_family_scene(const std::string& category, std::uint
         if (category == "panel_light_switch") {
             random_light_event(d, r, 70, 130);
             d.summary = "a panel 0.5-2 sigma_z in front of the wall while the lights change";
+        } else if (category == "near_colour_panel") {
+            d.summary = "a panel 3-8 degrees of hue from the wall's, 0.5-2 sigma_z in front of it";
         } else {
             d.summary = camouflaged ? "a panel in the wall's paint, 0.5-2 sigma_z in front of it"
                                     : "a panel of another colour, 0.5-2 sigma_z in front of the wall";
         }
-    } else {  // shadows
-        d.summary = "a bright low side light: hard cast shadows of the walkers";
+    } else {  // shadows, dim_shadows
+        d.summary = dims ? "a low side light throwing hard shadows, dimming twice"
+                         : "a bright low side light: hard cast shadows of the walkers";
         d.lights[0].colour = d.lights[0].colour * 0.25;
         d.lights[1].colour = d.lights[1].colour * 0.25;
         Light spot;
@@ -234,6 +325,7 @@ inline SceneDescription make_family_scene(const std::string& category, std::uint
         const int n = r.integer(1, 2);
         for (int i = 0; i < n; ++i)
             random_crossing(d, m, r, random_shirt(d, r, wall), r.uniform(1.8, back - 0.6), 60, 60 + 40 * i);
+        if (dims) random_dimming(d, r, {3}, false);
     }
     return d;
 }

@@ -15,7 +15,9 @@
 //    camera on the colour camera's side.
 //  * Colour: Lambertian reflectance x (ambient + point lights with 1/d^2 and
 //    cos falloff and hard cast shadows), times an auto-exposure gain that
-//    moves in 1/8-stop steps, plus shot + read noise, then gamma 2 (sqrt).
+//    moves in 1/8-stop steps, plus shot + read noise, then gamma 2 (sqrt);
+//    or, where the description asks, the noise added in grey levels after
+//    the encoding (SceneDescription::colour_noise, colour_noise_in_levels).
 //  * Depth: the Kinect v1 measures disparity d = f b / z (f the IR camera's
 //    focal length at 640 px, b = 7.5 cm projector baseline) in steps of 1/8
 //    px, so z steps grow as z^2 / (8 f b) (2.8 mm at 1 m, 7 cm at 5 m).
@@ -27,6 +29,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -53,6 +56,21 @@ inline Calibration kinect_v1_reference_calibration()
     c.depth.k1 = c.depth.k2 = c.depth.p1 = c.depth.p2 = c.depth.k3 = 0.0;
     c.colour.k1 = c.colour.k2 = c.colour.p1 = c.colour.p2 = c.colour.k3 = 0.0;
     return c;
+}
+
+/// The colour sensor's noise in linear units at colour_noise 1: variance =
+/// colour_shot_noise * signal + colour_read_noise^2.
+constexpr double colour_shot_noise = 4e-4;
+constexpr double colour_read_noise = 2e-3;
+
+/// The colour noise, in 8-bit grey levels after the gamma-2 encoding, at
+/// mid-grey (0.18 linear) for a description's colour_noise: what a family
+/// scene's "sensor noise of s levels" means.
+inline double colour_noise_at_mid_grey(double colour_noise = 1.0)
+{
+    const double v = 0.18;
+    const double sigma = colour_noise * std::sqrt(colour_shot_noise * v + colour_read_noise * colour_read_noise);
+    return 255.0 * sigma / (2.0 * std::sqrt(v));
 }
 
 struct SceneConfig {
@@ -440,7 +458,9 @@ private:
         const std::uint64_t fk = key(frame);
         // Sensor noise in linear units: variance = shot * signal + read^2,
         // about 2.5 grey levels at mid-grey after gamma.
-        const double shot = 4e-4, read = 2e-3;
+        const double shot = colour_shot_noise * desc_.colour_noise * desc_.colour_noise;
+        const double read = colour_read_noise * desc_.colour_noise;
+        const double levels_sigma = colour_noise_at_mid_grey(desc_.colour_noise);
         for (int y = y0; y < y1; ++y)
             for (int x = 0; x < f.width; ++x) {
                 const std::size_t idx = static_cast<std::size_t>(y) * static_cast<std::size_t>(f.width) + static_cast<std::size_t>(x);
@@ -457,9 +477,15 @@ private:
                 const std::uint64_t ph = hash4(fk, idx, 1, 0);
                 for (int c = 0; c < 3; ++c) {
                     const double v = ch[c] * gain;
-                    const double sigma = std::sqrt(shot * (v > 0.0 ? v : 0.0) + read * read);
-                    const double noisy = v + sigma * gauss4(mix64(ph + static_cast<std::uint64_t>(c)));
-                    const double enc = std::sqrt(clamp01(noisy)) * 255.0 + 0.5;
+                    const double g = gauss4(mix64(ph + static_cast<std::uint64_t>(c)));
+                    double enc;
+                    if (desc_.colour_noise_in_levels) {
+                        enc = std::sqrt(clamp01(v)) * 255.0 + levels_sigma * g + 0.5;
+                        enc = enc < 0.0 ? 0.0 : enc;
+                    } else {
+                        const double sigma = std::sqrt(shot * (v > 0.0 ? v : 0.0) + read * read);
+                        enc = std::sqrt(clamp01(v + sigma * g)) * 255.0 + 0.5;
+                    }
                     f.bgr[idx * 3 + static_cast<std::size_t>(c)] = static_cast<std::uint8_t>(enc >= 255.0 ? 255.0 : enc);
                 }
             }
