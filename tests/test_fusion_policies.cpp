@@ -127,39 +127,51 @@ rgbdgmm_fusion_input tinted(rgbdgmm_fusion_input in, float chroma, float hue, fl
 TEST_CASE("ChromaFusion: depth vetoes only what a change of light explains")
 {
     using R = rgbdgmm::ChromaFusion;
+    const float still = R::still_chi2, relit_chi2 = R::relit_chi2, hue_min = R::hue_min;
     // With no colour evidence and a still frame it decides as the margin rule.
     check_shared_rules<R>();
     CHECK(fuse_once<R>(no_reading(1, 3.9f)) == 0);
     CHECK(fuse_once<R>(no_reading(1, 4.0f)) == 1);
-    // Against a depth background a change of colour stands (an object depth
-    // cannot resolve), a change of brightness alone does not.
-    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.1f), 0.5f, 0.0f, 0.0f)) == 1);
-    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.1f), 0.49f, 1.0f, 0.0f)) == 0);
+    // Against a depth background a change of colour beyond the noise stands
+    // (an object depth cannot resolve), a change of brightness alone does not.
+    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.1f), still, 0.0f, 0.0f)) == 1);
+    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.1f), std::nextafter(still, 0.0f), 1.0f, 0.0f)) == 0);
     CHECK(fuse_once<R>(tinted(seen(1, 40.0f, 0.1f), 0.0f, 0.0f, 0.0f)) == 0);
     // Colour evidence never creates a foreground colour did not claim.
-    CHECK(fuse_once<R>(tinted(seen(0, 2.0f, 0.1f), 50.0f, 1.0f, 0.0f)) == 0);
-    CHECK(fuse_once<R>(tinted(no_reading(0, 2.0f), 50.0f, 1.0f, 0.0f)) == 0);
+    CHECK(fuse_once<R>(tinted(seen(0, 2.0f, 0.1f), 500.0f, 1.0f, 0.0f)) == 0);
+    CHECK(fuse_once<R>(tinted(no_reading(0, 2.0f), 500.0f, 1.0f, 0.0f)) == 0);
     // Without a reading a change of colour counts even when the margin is small.
-    CHECK(fuse_once<R>(tinted(no_reading(1, 1.0f), 1.0f, 0.0f, 0.0f)) == 1);
-    // While the frame is being relit (share above 102/1024) only a hue turn
-    // of tan^2 >= 32/1024 counts, in the noise band and without a reading too.
+    CHECK(fuse_once<R>(tinted(no_reading(1, 1.0f), still, 0.0f, 0.0f)) == 1);
+    // While the frame is being relit (share above 102/1024) the hue turn
+    // beyond the noise, hue (1 - relit_chi2 / chroma), must reach hue_min,
+    // in the noise band and without a reading too. A bright pixel (chroma
+    // 100 relit_chi2: the noise's share is 1 %) needs hue_min / 0.99 ...
     const float relit = 0.2f;
-    const float hue_min = 32.0f / 1024.0f;
-    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.1f), 3.0f, 0.0312f, relit)) == 0);
-    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.1f), 3.0f, hue_min, relit)) == 1);
-    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.1f), 0.4f, 1.0f, relit)) == 0);
+    const float bright = 100.0f * relit_chi2;
+    const float bright_hue = hue_min / (1.0f - relit_chi2 / bright);
+    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.1f), bright, bright_hue * 1.001f, relit)) == 1);
+    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.1f), bright, bright_hue * 0.999f, relit)) == 0);
+    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.1f), bright, hue_min, relit)) == 0);
+    // ... a dark one with the same hue turn but chroma 2 relit_chi2 (the
+    // noise explains half of it) twice as much: noise turns dark hues more.
+    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.1f), 2.0f * relit_chi2, 1.5f * hue_min, relit)) == 0);
+    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.1f), 2.0f * relit_chi2, 2.001f * hue_min, relit)) == 1);
+    // Chroma at or below relit_chi2 is noise, whatever the hue.
+    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.1f), relit_chi2, 1.0f, relit)) == 0);
     CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.7f), 0.0f, 0.0f, 0.0f)) == 1);
     CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.7f), 0.0f, 0.0f, relit)) == 0);
-    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.7f), 1.0f, 0.5f, relit)) == 1);
+    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.7f), bright, 0.5f, relit)) == 1);
     CHECK(fuse_once<R>(tinted(no_reading(1, 100.0f), 0.0f, 0.0f, relit)) == 0);
-    CHECK(fuse_once<R>(tinted(no_reading(1, 100.0f), 2.0f, 0.1f, relit)) == 1);
+    CHECK(fuse_once<R>(tinted(no_reading(1, 100.0f), bright, 0.1f, relit)) == 1);
     // The share must exceed the limit: at it, the frame counts as still.
-    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.1f), 3.0f, 0.0f, 102.0f / 1024.0f)) == 1);
-    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.1f), 3.0f, 0.0f, std::nextafter(102.0f / 1024.0f, 1.0f))) == 0);
+    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.1f), still, 0.0f, 102.0f / 1024.0f)) == 1);
+    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.1f), still, 0.0f, std::nextafter(102.0f / 1024.0f, 1.0f))) == 0);
     // A clear depth foreground wins however relit the frame.
     CHECK(fuse_once<R>(tinted(seen(0, 0.0f, 1.0f), 0.0f, 0.0f, 1.0f)) == 1);
     // Before colour has a background mode nothing is known (FLT_MAX): its claim counts.
     CHECK(fuse_once<R>(tinted(seen(1, RGBDGMM_FLT_MAX, 0.1f), RGBDGMM_FLT_MAX, RGBDGMM_FLT_MAX, relit)) == 1);
+    // A black background (hue unknown, FLT_MAX) with chroma beyond the noise counts.
+    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.1f), bright, RGBDGMM_FLT_MAX, relit)) == 1);
     // No memory: a zero counter and the output stored.
     rgbdgmm_fusion_state st{-3, 1};
     const rgbdgmm_fusion_input in = tinted(seen(1, 2.0f, 0.1f), 0.0f, 0.0f, 0.0f);
@@ -172,8 +184,9 @@ TEST_CASE("ChromaFusion: depth vetoes only what a change of light explains")
     CHECK(kernel_float(src, "depth_foreground") == 1.0f);
     CHECK(kernel_float(src, "depth_veto") == 0.5f);
     CHECK(kernel_float(src, "colour_alone") == 4.0f);
-    CHECK(kernel_float(src, "chroma_min") == 0.5f);
-    CHECK(kernel_float(src, "hue_min") == 32.0f / 1024.0f);
+    CHECK(kernel_float(src, "still_chi2") == 6.0f);
+    CHECK(kernel_float(src, "relit_chi2") == 221.0f / 16.0f);
+    CHECK(kernel_float(src, "hue_min") == 24.0f / 1024.0f);
     CHECK(kernel_float(src, "relight_share") == 102.0f / 1024.0f);
     CHECK(std::string(R::name) == "chroma");
 }

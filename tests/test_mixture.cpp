@@ -334,13 +334,16 @@ TEST_CASE("colour evidence: a change of brightness has no chroma, a change of hu
     CHECK(px.chroma == 0.0f);
     CHECK(px.hue == 0.0f);
     // (100, 100, 130): a = 33000 / 30000 = 1.1, CD = (-10, -10, 20), CD^2 = 600:
-    // chroma 600 / 160 = 3.75, hue 600 / (1.1^2 * 30000) = tan^2 of the angle.
+    // chroma 600 / (10 / 3) = 180 (one channel's noise variance is var / 3),
+    // hue 600 / (1.1^2 * 30000) = tan^2 of the angle.
     px.update({100.0f, 100.0f, 130.0f}, p, &margin);
     CHECK(margin == 900.0f / 160.0f);
-    CHECK(px.chroma == doctest::Approx(3.75).epsilon(1e-4));
+    CHECK(px.chroma == 600.0f / (10.0f / 3.0f));
     CHECK(px.hue == doctest::Approx(600.0 / (1.21 * 30000.0)).epsilon(1e-4));
+    // chroma / hue is the brightness over one channel's noise: (a mu)^2 / (var / 3).
+    CHECK(px.chroma / px.hue == doctest::Approx(1.21 * 30000.0 * 3.0 / 10.0).epsilon(1e-4));
     // The chroma is part of the margin: |x - mu|^2 = CD^2 + (1 - a)^2 mu.mu.
-    CHECK(px.chroma <= margin);
+    CHECK(px.chroma <= 3.0f * 16.0f * margin);
     // The nearest background mode is the one measured: a red second mode.
     px.set(0, 0.6f, 10.0f, {100.0f, 100.0f, 100.0f});
     px.set(1, 0.4f, 10.0f, {0.0f, 0.0f, 200.0f});
@@ -358,7 +361,7 @@ TEST_CASE("colour evidence: a change of brightness has no chroma, a change of hu
     black.modes = 1;
     black.set(0, 1.0f, 10.0f, {0.0f, 0.0f, 0.0f});
     black.update({30.0f, 40.0f, 0.0f}, p, &margin);
-    CHECK(black.chroma == 2500.0f / 160.0f);
+    CHECK(black.chroma == 2500.0f / (10.0f / 3.0f));
     CHECK(black.hue == RGBDGMM_FLT_MAX);
     // A background pixel claims nothing: its evidence is 0.
     CHECK(black.update({1.0f, 2.0f, 0.0f}, p, &margin) == RGBDGMM_LABEL_BACKGROUND);

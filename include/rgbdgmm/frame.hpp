@@ -127,7 +127,7 @@ struct Result {
     Plane<std::uint8_t> depth_mask;  ///< 0 also where depth has no reading (see depth_margin)
     Plane<std::uint8_t> fused_mask;
     Plane<float> colour_margin;      ///< kernel/mixture.h: distance to the background in units of its threshold
-    Plane<float> colour_chroma;      ///< the margin's share no change of brightness explains (rgbdgmm_colour_evidence)
+    Plane<float> colour_chroma;      ///< what no change of brightness explains, in noise variances (rgbdgmm_colour_evidence)
     Plane<float> colour_hue;         ///< squared tangent of the angle between the pixel's and the background's colour
     Plane<float> depth_margin;       ///< same for depth; RGBDGMM_MARGIN_NO_READING (-1) where no reading
     Plane<std::uint8_t> registered_depth_mask;  ///< colour grid; 0 where no depth sample landed

@@ -104,12 +104,16 @@ struct MarginFusion : MarginRule<16, 8, 64> {
 /// a poster on a wall, a book on a table. What such a reading does rule out
 /// is a change of the scene's light, which darkens or brightens the
 /// background's own colour without moving anything. So colour's claim
-/// stands against a depth background only where it is a change of colour,
-/// not of brightness (kernel/mixture.h's rgbdgmm_colour_evidence):
+/// stands against a depth background only where it is a change of colour
+/// that the sensor's noise does not explain (kernel/mixture.h's
+/// rgbdgmm_colour_evidence: colour_chroma is a chi-square with 2 degrees of
+/// freedom where only the brightness changed):
 ///
-///   hue change = colour says foreground
-///                and colour_chroma >= chroma_min   (beyond the noise)
-///                and, while the frame is being relit, colour_hue >= hue_min
+///   hue change = colour says foreground, and
+///     still frame:  colour_chroma >= still_chi2
+///     being relit:  the hue turn beyond what noise explains at this
+///                   brightness, hue (1 - relit_chi2 / colour_chroma),
+///                   is at least hue_min (a squared tangent)
 ///
 ///   a reading with depth margin
 ///     >= depth_foreground            -> foreground (colour camouflage)
@@ -120,41 +124,48 @@ struct MarginFusion : MarginRule<16, 8, 64> {
 ///                                       or a hue change
 ///   otherwise                        -> colour decides (too close to say)
 ///
+/// Each chi-square threshold q is a false-alarm rate: noise alone exceeds it
+/// at a pixel with probability exp(-q / 2). In a relit frame the noise's
+/// share of the hue, relit_chi2 (noise variance) / (brightness)^2, is taken
+/// off before the turn is compared with hue_min: on a dark surface, noise of
+/// a few grey levels turns the hue by more than any tint does. The turn
+/// itself stands for the change of the light's colour: a light going off
+/// tints what it leaves lit (the lamp's warm light, the ambient's blue) by
+/// a few degrees, so only a larger turn counts as an object.
+///
 /// "Being relit" is the frame context (kernel/fusion.h): colour claims more
-/// than relight_share of the depth readings while depth sees them unmoved. A
-/// light going off tints what it leaves lit (the lamp's warm light, the
-/// ambient's blue), so each pixel's colour turns by a few degrees; then only
-/// a larger turn (hue_min, a squared tangent) counts as an object, and
-/// colour alone no longer decides where depth is unsure or has no reading.
-/// Outside such frames any significant chroma counts, so faint colours on a
-/// wall show.
+/// than relight_share of the depth readings while depth sees them unmoved,
+/// more than objects that depth cannot see usually cover.
 ///
 /// The depth and colour-alone thresholds are in sixteenths of a margin (as
-/// MarginRule's), chroma_min too; hue_min and relight_share (a share of the
-/// frame) in 1024ths. The rule keeps no memory: it stores its output and a
-/// zero counter.
-template <int DepthForeground16, int DepthVeto16, int ColourAlone16, int ChromaMin16, int HueMin1024,
-          int RelightShare1024>
+/// MarginRule's), the chi-square thresholds in sixteenths too, hue_min and
+/// relight_share (a share of the frame) in 1024ths. The rule keeps no
+/// memory: it stores its output and a zero counter.
+template <int DepthForeground16, int DepthVeto16, int ColourAlone16, int StillChi2_16, int RelitChi2_16,
+          int HueMin1024, int RelightShare1024>
 struct ChromaRule {
     static_assert(DepthVeto16 >= 0 && DepthVeto16 <= DepthForeground16,
                   "rgbdgmm::ChromaRule: need 0 <= DepthVeto16 <= DepthForeground16");
-    static_assert(ColourAlone16 >= 0 && ChromaMin16 >= 0 && HueMin1024 >= 0,
-                  "rgbdgmm::ChromaRule: thresholds must be >= 0");
+    static_assert(ColourAlone16 >= 0 && HueMin1024 >= 0, "rgbdgmm::ChromaRule: thresholds must be >= 0");
+    static_assert(StillChi2_16 > 0 && RelitChi2_16 > 0, "rgbdgmm::ChromaRule: chi-square thresholds must be > 0");
     static_assert(RelightShare1024 >= 0 && RelightShare1024 <= 1024,
                   "rgbdgmm::ChromaRule: RelightShare1024 is a share: 0 ... 1024");
     static constexpr float depth_foreground = static_cast<float>(DepthForeground16) / 16.0f;
     static constexpr float depth_veto = static_cast<float>(DepthVeto16) / 16.0f;
     static constexpr float colour_alone = static_cast<float>(ColourAlone16) / 16.0f;
-    static constexpr float chroma_min = static_cast<float>(ChromaMin16) / 16.0f;
+    static constexpr float still_chi2 = static_cast<float>(StillChi2_16) / 16.0f;
+    static constexpr float relit_chi2 = static_cast<float>(RelitChi2_16) / 16.0f;
     static constexpr float hue_min = static_cast<float>(HueMin1024) / 1024.0f;
     static constexpr float relight_share = static_cast<float>(RelightShare1024) / 1024.0f;
     static constexpr int counter_limit = 0;  // no memory: the counter stays 0
     static constexpr bool uses_frame_context = true;
 
-    RGBDGMM_FUSION_RULE((depth_foreground, depth_veto, colour_alone, chroma_min, hue_min, relight_share),
+    RGBDGMM_FUSION_RULE((depth_foreground, depth_veto, colour_alone, still_chi2, relit_chi2, hue_min, relight_share),
         const int relit = in->colour_only_share > relight_share;
-        const int hue_change = in->colour && !(in->colour_chroma < chroma_min) &&
-                               (!relit || !(in->colour_hue < hue_min));
+        const float chi2 = relit ? relit_chi2 : still_chi2;
+        /* colour_chroma >= chi2 > 0 before the division */
+        const int hue_change = in->colour && !(in->colour_chroma < chi2) &&
+                               (!relit || !(in->colour_hue * (1.0f - chi2 / in->colour_chroma) < hue_min));
         int out;
         if (in->depth_valid && !(in->depth_margin < depth_foreground))
             out = 1;
@@ -170,11 +181,13 @@ struct ChromaRule {
     )
 };
 
-/// Depth as MarginFusion reads it; against a depth background colour counts
-/// where its chroma is at least half its threshold distance, and while more
-/// than 10 % of the frame is being relit, only where its hue turns by about
-/// 10 degrees or more (tan^2 >= 32/1024).
-struct ChromaFusion : ChromaRule<16, 8, 64, 8, 32, 102> {
+/// Depth as MarginFusion reads it; against a depth background, colour
+/// counts in a still frame where noise alone would reach its chroma at
+/// fewer than 5 % of pixels (chi-square 6), and while more than 10 % of the
+/// frame is being relit, where its hue turns by 8.7 degrees (tan^2 >=
+/// 24/1024) beyond what noise explains at 0.1 % (chi-square 13.8). README,
+/// "Thresholds from the noise", derives them.
+struct ChromaFusion : ChromaRule<16, 8, 64, 96, 221, 24, 102> {
     static constexpr const char* name = "chroma";
 };
 

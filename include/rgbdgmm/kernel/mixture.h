@@ -125,18 +125,25 @@ RGBDGMM_INLINE RGBDGMM_HOT rgbdgmm_vi rgbdgmm_is_shadow(const rgbdgmm_vf* x, int
     return shadow;
 }
 
-/* Colour evidence against the nearest background mode (mean mu, threshold
- * tb = Tb var): x splits into a * mu (a = x.mu / mu.mu, the brightness
- * ratio) and the chromatic distortion CD = x - a mu, so that
+/* Colour evidence against the nearest background mode (mean mu, variance
+ * var): x splits into a * mu (a = x.mu / mu.mu, the brightness ratio) and
+ * the chromatic distortion CD = x - a mu, so that
  * |x - mu|^2 = CD^2 + (1 - a)^2 mu.mu. A change of illumination scales the
- * background's colour and leaves CD small; an object of another colour does
- * not. Sets, in the lanes of `wanted`, *chroma = CD^2 / tb (the margin's
- * share that no change of brightness explains, in the margin's units) and
- * *hue = CD^2 / (a mu)^2, the squared tangent of the angle between x and mu
- * (free of scale); FLT_MAX where there is no background mode (nothing is
- * known) and, for hue, where a mu is black. Other lanes get 0. */
+ * background's colour and leaves CD to the sensor's noise; an object of
+ * another colour does not. Sets, in the lanes of `wanted`:
+ *   *chroma = channels CD^2 / var: CD^2 in units of one channel's noise
+ *     variance (a mode's var, like MOG2's, tracks the squared distance
+ *     summed over the channels). Where only the brightness changed, CD is
+ *     the noise across mu, 2 of the 3 dimensions, so *chroma is a
+ *     chi-square with 2 degrees of freedom: above q with probability
+ *     exp(-q / 2) (README, "Thresholds from the noise");
+ *   *hue = CD^2 / (a mu)^2, the squared tangent of the angle between x and
+ *     mu (free of scale); chroma / hue is the pixel's brightness over its
+ *     noise, (a mu)^2 / (var / channels);
+ * FLT_MAX where there is no background mode (nothing is known) and, for
+ * hue, where a mu is black. Other lanes get 0. */
 RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_colour_evidence(const rgbdgmm_vf* x, const rgbdgmm_vf* mu, int channels,
-                                                        rgbdgmm_vf tb, rgbdgmm_vi wanted, rgbdgmm_vf* chroma,
+                                                        rgbdgmm_vf var, rgbdgmm_vi wanted, rgbdgmm_vf* chroma,
                                                         rgbdgmm_vf* hue)
 {
     const rgbdgmm_vf zero = rgbdgmm_splatf(0.0f);
@@ -150,14 +157,15 @@ RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_colour_evidence(const rgbdgmm_vf* x, con
         mm += mu[c] * mu[c];
         x2 += x[c] * x[c];
     }
-    const rgbdgmm_vi known = tb > 0.0f;
+    const rgbdgmm_vf noise = var / rgbdgmm_splatf((float)channels); /* one channel's */
+    const rgbdgmm_vi known = noise > 0.0f;
     const rgbdgmm_vi lit = mm > 0.0f;
     const rgbdgmm_vf a = lit ? xm / (lit ? mm : one) : zero;
     /* |x|^2 - a x.mu, clamped: rounding may take it a hair below zero */
     const rgbdgmm_vf cd2 = rgbdgmm_vmaxf(x2 - a * xm, zero);
     const rgbdgmm_vf scaled = a * a * mm;
     const rgbdgmm_vi hue_known = known & (scaled > 0.0f);
-    *chroma = wanted ? (known ? cd2 / (known ? tb : one) : none) : zero;
+    *chroma = wanted ? (known ? cd2 / (known ? noise : one) : none) : zero;
     *hue = wanted ? (hue_known ? cd2 / (hue_known ? scaled : one) : none) : zero;
 }
 
@@ -212,10 +220,10 @@ RGBDGMM_INLINE RGBDGMM_HOT_HOST void rgbdgmm_mixture_update(RGBDGMM_GLOBAL float
     rgbdgmm_vf key = rgbdgmm_splatf(0.0f);       /* the fitted mode's weight, before pruning */
     rgbdgmm_vf total = rgbdgmm_splatf(0.0f);
     rgbdgmm_vf nearest = rgbdgmm_splatf(RGBDGMM_FLT_MAX);
-    /* the nearest background mode's mean and Tb var (colour evidence) */
+    /* the nearest background mode's mean and variance (colour evidence) */
     rgbdgmm_vf near_mu[RGBDGMM_MAX_CHANNELS];
     for (int c = 0; c < RGBDGMM_MAX_CHANNELS; ++c) near_mu[c] = zero_f;
-    rgbdgmm_vf near_tb = zero_f;
+    rgbdgmm_vf near_var = zero_f;
     int loaded = 0; /* slots 0 .. loaded-1 hold their variances and means */
     int aged = 0;   /* slots 0 .. aged-1 hold their new weights */
 
@@ -246,7 +254,7 @@ RGBDGMM_INLINE RGBDGMM_HOT_HOST void rgbdgmm_mixture_update(RGBDGMM_GLOBAL float
             nearest = nearer ? distance : nearest;
             if (channels >= 3) {
                 for (int c = 0; c < channels; ++c) near_mu[c] = nearer ? mu[m * channels + c] : near_mu[c];
-                near_tb = nearer ? tb : near_tb;
+                near_var = nearer ? v : near_var;
             }
             const rgbdgmm_vi fits = searching & (dist2 < p.var_threshold_gen * v);
             if (rgbdgmm_any(fits)) {
@@ -338,7 +346,7 @@ RGBDGMM_INLINE RGBDGMM_HOT_HOST void rgbdgmm_mixture_update(RGBDGMM_GLOBAL float
         *chroma = rgbdgmm_splatf(RGBDGMM_FLT_MAX);
         *hue = *chroma;
     } else if (rgbdgmm_any(claims)) {
-        rgbdgmm_colour_evidence(x, near_mu, channels, near_tb, claims, chroma, hue);
+        rgbdgmm_colour_evidence(x, near_mu, channels, near_var, claims, chroma, hue);
     }
 
     if (p.alpha > 0.0f) {
