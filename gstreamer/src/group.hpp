@@ -46,7 +46,8 @@ public:
     void apply(const std::vector<cv::Mat>& colour, const std::vector<cv::Mat>& depth, const rgbdgmm::Params& params,
                double learning_rate) override
     {
-        // As detail::Model::apply: the live parameters replace the batch's from this frame on.
+        // As AnySegmenter::apply(colour, depth, params, rate): the live
+        // parameters replace the batch's from this frame on.
         rgbdgmm::validate_learning_rate(learning_rate);
         batch_.set_params(params);
         if constexpr (P::has_colour && P::has_depth)

@@ -1,7 +1,7 @@
 // rgbdgmmrgbd: colour (BGR) and depth (GRAY16_LE, mm) frames matched by
 // running time, one fused 0/255 mask per colour frame (GstAggregator). The
 // model is Segmenter<Policy<Mixtures<M>, ColourBgr8, Depth16, Rule>, Backend>
-// behind detail::AnyModel, or with a group a stream of StreamBatch<P, Backend>
+// behind rgbdgmm::AnySegmenter, or with a group a stream of StreamBatch<P, Backend>
 // of the same policies (group.hpp); this translation unit instantiates those only.
 //
 // Matching (see gstreamer/README.md): a depth frame matches the colour frame
@@ -15,7 +15,9 @@
 #include "group.hpp"
 #include "settings.hpp"
 
-#include <rgbdgmm/opencv/detail/any_model.hpp>
+#include <rgbdgmm/any_segmenter.hpp>
+#include <rgbdgmm/backends/all.hpp>
+#include <rgbdgmm/opencv.hpp>
 
 #include <memory>
 #include <optional>
@@ -25,32 +27,37 @@
 namespace {
 
 using namespace rgbdgmm_gst;
-using rgbdgmm::detail::AnyModel;
+using rgbdgmm::AnySegmenter;
 
 /// f(type_tag<P>, backend_tag<Backend>) for the policy and backend the settings pick.
 template <class F>
 auto with_rgbd_policy(const Settings& s, F&& f)
 {
     return rgbdgmm::with_backend<rgbdgmm::BuiltBackends>(s.backend, [&](auto backend) {
-        return rgbdgmm::detail::with_mixtures(s.mixtures, [&](auto modes) {
+        return rgbdgmm::with_mixture_count(s.mixtures, [&](auto modes) {
             using M = rgbdgmm::Mixtures<decltype(modes)::value>;
             return rgbdgmm::with_fusion_rule<rgbdgmm::BuiltInFusionRules>(s.fusion, [&](auto rule) {
                 using P = rgbdgmm::Policy<M, rgbdgmm::ColourBgr8, rgbdgmm::Depth16, typename decltype(rule)::type>;
                 return f(rgbdgmm::type_tag<P>{}, backend);
             });
-        });
+        }, mixtures_refusal(s));
     });
 }
 
-std::unique_ptr<AnyModel> make_rgbd_model(const Settings& s, const std::optional<rgbdgmm::Calibration>& calibration,
-                                          int width, int height)
+std::unique_ptr<AnySegmenter> make_rgbd_model(const Settings& s, const std::optional<rgbdgmm::Calibration>& calibration,
+                                              int width, int height)
 {
-    return with_rgbd_policy(s, [&](auto policy, auto backend) -> std::unique_ptr<AnyModel> {
-        using P = typename decltype(policy)::type;
-        using Backend = typename decltype(backend)::type;
-        return std::make_unique<rgbdgmm::detail::Model<P, Backend>>(width, height, s.params(), calibration,
-                                                                      rgbdgmm::RegistrationOrder::foreground);
-    });
+    rgbdgmm::AnySegmenterSpec spec;
+    spec.backend = s.backend;
+    spec.mixtures = s.mixtures;
+    spec.depth = rgbdgmm::Depth16::name;
+    spec.fusion = s.fusion;
+    spec.width = width;
+    spec.height = height;
+    spec.params = s.params();
+    spec.calibration = calibration;
+    return rgbdgmm::make_any_segmenter<rgbdgmm::StreamList<rgbdgmm::Streams<rgbdgmm::ColourBgr8, rgbdgmm::Depth16>>,
+                                       rgbdgmm::BuiltBackends>(spec);
 }
 
 BatchFactory rgbd_batch_factory(const Settings& s)
@@ -115,7 +122,7 @@ struct RgbdState {
     Settings running;
     std::optional<rgbdgmm::Calibration> calibration;
     std::optional<rgbdgmm::State> pending_state;
-    std::unique_ptr<AnyModel> model;  ///< the element's own model: without a group, or alone
+    std::unique_ptr<AnySegmenter> model;  ///< the element's own model: without a group, or alone
     std::unique_ptr<GroupMember> member;  ///< with a group (its methods take the group's lock: any thread)
     std::vector<std::uint8_t> group_mask;  ///< the group's mask of this element's last frame
     bool had_frame = false;  ///< the state file is saved only for a stream that ran
@@ -357,7 +364,7 @@ void check_sizes(RgbdgmmRgbd* self, int width, int height, int depth_width, int 
 
 /// The element's own model for colour frames of width x height; a new size
 /// starts a new one, with a warning; the first one starts from pending_state.
-AnyModel& model_for(RgbdgmmRgbd* self, int width, int height)
+AnySegmenter& model_for(RgbdgmmRgbd* self, int width, int height)
 {
     RgbdState& st = *self->state;
     if (st.model && st.model->width() == width && st.model->height() == height) return *st.model;
@@ -366,7 +373,7 @@ AnyModel& model_for(RgbdgmmRgbd* self, int width, int height)
                                            size_text(st.model->width(), st.model->height()) + " to " +
                                            size_text(width, height) + "; the model starts again");
     st.model.reset();
-    std::unique_ptr<AnyModel> m = make_rgbd_model(st.running, st.calibration, width, height);
+    std::unique_ptr<AnySegmenter> m = make_rgbd_model(st.running, st.calibration, width, height);
     if (st.pending_state) {
         try {
             m->set_state(*st.pending_state);
@@ -422,7 +429,7 @@ GstFlowReturn segment_frame(RgbdgmmRgbd* self, GstBuffer* colour_buffer, GstCloc
     }
     if (!mask)
         mask = model_for(self, width, height)
-                   .apply(colour.mat(CV_8UC3), depth_mat, now.params(), now.learning_rate)
+                   .apply(rgbdgmm::view(colour.mat(CV_8UC3)), rgbdgmm::view(depth_mat), now.params(), now.learning_rate)
                    .fused_mask.data.data();
     st.had_frame = true;
     GST_OBJECT_LOCK(self);

@@ -1,13 +1,15 @@
 // rgbdgmmsegment: BGR video in, the colour mixture's 0/255 mask out
 // (GstVideoFilter). The model is the library's Segmenter<Policy<Mixtures<M>,
-// ColourBgr8, NoDepth>, Backend> behind detail::AnyModel, or with a group a
+// ColourBgr8, NoDepth>, Backend> behind rgbdgmm::AnySegmenter, or with a group a
 // stream of StreamBatch<P, Backend> of the same policies (group.hpp); this
 // translation unit instantiates those policies only.
 #include "elements.hpp"
 #include "group.hpp"
 #include "settings.hpp"
 
-#include <rgbdgmm/opencv/detail/any_model.hpp>
+#include <rgbdgmm/any_segmenter.hpp>
+#include <rgbdgmm/backends/all.hpp>
+#include <rgbdgmm/opencv.hpp>
 
 #include <memory>
 #include <optional>
@@ -17,28 +19,30 @@
 namespace {
 
 using namespace rgbdgmm_gst;
-using rgbdgmm::detail::AnyModel;
+using rgbdgmm::AnySegmenter;
 
 /// f(type_tag<P>, backend_tag<Backend>) for the policy and backend the settings pick.
 template <class F>
 auto with_colour_policy(const Settings& s, F&& f)
 {
     return rgbdgmm::with_backend<rgbdgmm::BuiltBackends>(s.backend, [&](auto backend) {
-        return rgbdgmm::detail::with_mixtures(s.mixtures, [&](auto modes) {
+        return rgbdgmm::with_mixture_count(s.mixtures, [&](auto modes) {
             using P = rgbdgmm::Policy<rgbdgmm::Mixtures<decltype(modes)::value>, rgbdgmm::ColourBgr8, rgbdgmm::NoDepth>;
             return f(rgbdgmm::type_tag<P>{}, backend);
-        });
+        }, mixtures_refusal(s));
     });
 }
 
-std::unique_ptr<AnyModel> make_colour_model(const Settings& s, int width, int height)
+std::unique_ptr<AnySegmenter> make_colour_model(const Settings& s, int width, int height)
 {
-    return with_colour_policy(s, [&](auto policy, auto backend) -> std::unique_ptr<AnyModel> {
-        using P = typename decltype(policy)::type;
-        using Backend = typename decltype(backend)::type;
-        return std::make_unique<rgbdgmm::detail::Model<P, Backend>>(width, height, s.params(), std::nullopt,
-                                                                      rgbdgmm::RegistrationOrder::foreground);
-    });
+    rgbdgmm::AnySegmenterSpec spec;
+    spec.backend = s.backend;
+    spec.mixtures = s.mixtures;
+    spec.width = width;
+    spec.height = height;
+    spec.params = s.params();
+    return rgbdgmm::make_any_segmenter<rgbdgmm::StreamList<rgbdgmm::Streams<rgbdgmm::ColourBgr8, rgbdgmm::NoDepth>>,
+                                       rgbdgmm::BuiltBackends>(spec);
 }
 
 BatchFactory colour_batch_factory(const Settings& s)
@@ -57,7 +61,7 @@ struct SegmentState {
     // Streaming thread only, from start() to stop():
     Settings running;  ///< the properties fixed at start()
     std::optional<rgbdgmm::State> pending_state;  ///< the state file's model, for the first frame size
-    std::unique_ptr<AnyModel> model;  ///< the element's own model: without a group, or alone
+    std::unique_ptr<AnySegmenter> model;  ///< the element's own model: without a group, or alone
     std::unique_ptr<GroupMember> member;  ///< with a group (its methods take the group's lock: any thread)
     std::vector<std::uint8_t> group_mask;  ///< the group's mask of this element's last frame
     bool had_frame = false;  ///< the state file is saved only for a stream that ran
@@ -172,7 +176,7 @@ void ensure_model(RgbdgmmSegment* self, int width, int height)
                                            size_text(width, height) + "; the model starts again");
     st.model.reset();
     const Settings& s = st.running;
-    std::unique_ptr<AnyModel> m = make_colour_model(s, width, height);
+    std::unique_ptr<AnySegmenter> m = make_colour_model(s, width, height);
     if (st.pending_state) {
         try {
             m->set_state(*st.pending_state);
@@ -242,7 +246,8 @@ GstFlowReturn transform_frame(GstVideoFilter* filter, GstVideoFrame* in, GstVide
         }
         if (!mask) {
             if (!st.model) throw ElementError(ErrorKind::format, "rgbdgmmsegment: a frame before its caps");
-            mask = st.model->apply(colour, cv::Mat(), now.params(), now.learning_rate).fused_mask.data.data();
+            mask = st.model->apply(rgbdgmm::view(colour), rgbdgmm::ImageView{}, now.params(), now.learning_rate)
+                       .fused_mask.data.data();
         }
         rgbdgmm::write_binary_mask(mask, width, height, static_cast<std::uint8_t*>(GST_VIDEO_FRAME_PLANE_DATA(out, 0)),
                                    GST_VIDEO_FRAME_PLANE_STRIDE(out, 0));

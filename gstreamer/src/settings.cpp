@@ -5,7 +5,7 @@
 #include <rgbdgmm/file_check.hpp>
 #include <rgbdgmm/fusion_list.hpp>
 #include <rgbdgmm/opencv/calibration.hpp>
-#include <rgbdgmm/opencv/detail/any_model.hpp>
+#include <rgbdgmm/any_segmenter.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -216,15 +216,18 @@ void check_live(const Settings& s)
     }
 }
 
+std::string mixtures_refusal(const Settings& s)
+{
+    return "rgbdgmm: property mixtures = " + std::to_string(s.mixtures) + "; expected " + rgbdgmm::any_mixture_counts_text();
+}
+
 void check(const Settings& s, bool rgbd)
 {
     const std::vector<std::string> backends = rgbdgmm::backend_names<rgbdgmm::BuiltBackends>();
     if (std::find(backends.begin(), backends.end(), s.backend) == backends.end())
         throw ElementError(ErrorKind::settings,
                            "rgbdgmm: property backend = '" + s.backend + "'; expected one of " + backends_text());
-    if (s.mixtures != 3 && s.mixtures != 5)
-        throw ElementError(ErrorKind::settings, "rgbdgmm: property mixtures = " + std::to_string(s.mixtures) +
-                                                    "; expected " + rgbdgmm::detail::mixture_counts_text());
+    if (!rgbdgmm::is_any_mixture_count(s.mixtures)) throw ElementError(ErrorKind::settings, mixtures_refusal(s));
     if (rgbd) {
         const std::vector<std::string> rules = rgbdgmm::fusion_rule_names<rgbdgmm::BuiltInFusionRules>();
         if (std::find(rules.begin(), rules.end(), s.fusion) == rules.end())

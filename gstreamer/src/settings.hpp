@@ -137,6 +137,8 @@ bool guarded(GstElement* element, ErrorLatch& latch, F&& f) noexcept
     });
 }
 
+/// What a mixtures property outside the built counts is refused with.
+std::string mixtures_refusal(const Settings& s);
 /// Throws ElementError(settings) naming the first bad property value:
 /// backend not built in, mixtures not 3 or 5, a parameter out of range,
 /// group-timeout out of range, (rgbd) an unknown fusion rule.

@@ -221,7 +221,7 @@ int run_demo(int argc, char** argv)
                 const rgbdgmm::Result* ref = nullptr;
                 for (std::size_t b = 0; b < nb; ++b) {
                     const Clock::time_point t0 = Clock::now();
-                    const rgbdgmm::Result& r = segs[static_cast<std::size_t>(m)][b]->apply(mats.colour, mats.depth);
+                    const rgbdgmm::Result& r = segs[static_cast<std::size_t>(m)][b]->apply(rgbdgmm::view(mats.colour), rgbdgmm::view(mats.depth));
                     seconds[b][static_cast<std::size_t>(m)] += seconds_since(t0);
                     ++timed_frames[b][static_cast<std::size_t>(m)];
                     if (b == 0) {

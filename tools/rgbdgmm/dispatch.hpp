@@ -1,8 +1,8 @@
 // The tool's run-time choice of a compile-time policy: (backend, modality,
-// mixtures, fusion rule, depth layout) -> one Segmenter<Policy, Backend>,
-// behind a small virtual interface so the commands need no templates.
+// mixtures, fusion rule) -> the library's rgbdgmm::AnySegmenter
+// (any_segmenter.hpp), so the commands need no templates.
 //
-// Instantiated: for each backend built in (rgbdgmm::BuiltBackends), mixtures 3
+// Offered: for each backend built in (rgbdgmm::BuiltBackends), mixtures 3
 // and 5, and the modalities rgb (ColourBgr8 + NoDepth), depth (NoColour +
 // Depth16), fused (ColourBgr8 + Depth16 + each fusion rule) and augmented
 // (AugmentedBgrd + Depth16). The readers hand depth over as 16-bit
@@ -11,13 +11,9 @@
 // CMake generates from dispatch_backend.cpp.in, so they build in parallel.
 #pragma once
 
+#include <rgbdgmm/any_segmenter.hpp>
 #include <rgbdgmm/calibration.hpp>
-#include <rgbdgmm/frame.hpp>
 #include <rgbdgmm/params.hpp>
-#include <rgbdgmm/policy.hpp>
-#include <rgbdgmm/state.hpp>
-
-#include <opencv2/core.hpp>
 
 #include <memory>
 #include <optional>
@@ -62,16 +58,10 @@ struct SegmenterSpec {
     std::optional<rgbdgmm::Calibration> calibration;
 };
 
-/// One segmenter of any instantiated policy and backend.
-class AnySegmenter {
-public:
-    virtual ~AnySegmenter() = default;
-    /// colour: CV_8UC3, depth: CV_16UC1 mm; the one a modality lacks is ignored.
-    virtual const rgbdgmm::Result& apply(const cv::Mat& colour, const cv::Mat& depth) = 0;
-    virtual rgbdgmm::State state() const = 0;
-    /// e.g. "Policy<Mixtures<5>, ColourBgr8, Depth16, list1> on scalar".
-    virtual std::string description() const = 0;
-};
+/// One segmenter of any offered policy and backend; apply() takes
+/// rgbdgmm::view(colour) CV_8UC3 and view(depth) CV_16UC1 mm, the one a
+/// modality lacks ignored.
+using AnySegmenter = rgbdgmm::AnySegmenter;
 
 /// Throws std::invalid_argument for a combination that is not instantiated
 /// (bad mixtures, unknown fusion, backend not built), std::runtime_error when

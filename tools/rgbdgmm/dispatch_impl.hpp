@@ -5,117 +5,60 @@
 
 #include "dispatch.hpp"
 
+#include <rgbdgmm/any_segmenter.hpp>
 #include <rgbdgmm/backend_list.hpp>
-#include <rgbdgmm/fusion_list.hpp>
-#include <rgbdgmm/opencv.hpp>
-#include <rgbdgmm/segmenter.hpp>
 
-#include <cstring>
 #include <memory>
-#include <optional>
 #include <stdexcept>
 #include <string>
-#include <type_traits>
 
 namespace rgbdgmm_tool {
 
-template <class P, class Backend>
-class SegmenterAdapter final : public AnySegmenter {
-public:
-    SegmenterAdapter(const SegmenterSpec& spec, const typename Backend::Options& options)
-    {
-        if constexpr (P::has_colour && P::has_depth) {
-            if (spec.calibration) {
-                const rgbdgmm::RegistrationOrder order =
-                    P::augmented ? rgbdgmm::RegistrationOrder::raw_depth : rgbdgmm::RegistrationOrder::foreground;
-                seg_.emplace(*spec.calibration, spec.params, order, rgbdgmm::RegistrationOptions{}, options);
-                return;
-            }
-        }
-        if (spec.calibration && !spec.calibration->is_identity())
-            throw std::invalid_argument("a calibration registers depth into colour; this modality has only one stream");
-        seg_.emplace(spec.width, spec.height, spec.params, options);
-    }
-    const rgbdgmm::Result& apply(const cv::Mat& colour, const cv::Mat& depth) override
-    {
-        if constexpr (P::has_colour && P::has_depth)
-            return seg_->apply(rgbdgmm::view(colour), rgbdgmm::view(depth));
-        else if constexpr (P::has_colour)
-            return seg_->apply(rgbdgmm::view(colour));
-        else
-            return seg_->apply(rgbdgmm::view(depth));
-    }
-    rgbdgmm::State state() const override { return seg_->state(); }
-    std::string description() const override
-    {
-        std::string s = "Policy<Mixtures<" + std::to_string(P::modes) + ">, " +
-                        P::colour_layout::name + ", " + P::depth_layout::name;
-        if constexpr (P::fuses) s += std::string(", ") + P::fusion::name;
-        return s + "> on " + Backend::name;
-    }
+/// The layout pairs of the modalities (the fused one with every rule).
+using ToolStreams =
+    rgbdgmm::StreamList<rgbdgmm::Streams<rgbdgmm::ColourBgr8, rgbdgmm::NoDepth>, rgbdgmm::Streams<rgbdgmm::NoColour, rgbdgmm::Depth16>,
+                        rgbdgmm::Streams<rgbdgmm::ColourBgr8, rgbdgmm::Depth16>,
+                        rgbdgmm::Streams<rgbdgmm::AugmentedBgrd, rgbdgmm::Depth16>>;
 
-private:
-    std::optional<rgbdgmm::Segmenter<P, Backend>> seg_;
-};
-
-template <class P, class Backend>
-std::unique_ptr<AnySegmenter> make_adapter(const SegmenterSpec& spec, const typename Backend::Options& options)
+/// The library's spec of the command line's: the modality's layouts, and the
+/// registration order its calibration takes (raw depth for augmented, whose
+/// mixture has no depth foreground).
+inline rgbdgmm::AnySegmenterSpec any_spec(const SegmenterSpec& spec)
 {
-    return std::make_unique<SegmenterAdapter<P, Backend>>(spec, options);
-}
-
-/// The fused policy whose rule is named spec.fusion (or the default), from
-/// the library's list of built-in rules.
-template <int M, class Backend>
-std::unique_ptr<AnySegmenter> make_fused(const SegmenterSpec& spec, const typename Backend::Options& options)
-{
-    const std::string wanted = spec.fusion.empty() ? std::string(rgbdgmm::DefaultFusionRule::name) : spec.fusion;
-    return rgbdgmm::with_fusion_rule<rgbdgmm::BuiltInFusionRules>(wanted, [&](auto tag) {
-        using Rule = typename decltype(tag)::type;
-        return make_adapter<rgbdgmm::Policy<rgbdgmm::Mixtures<M>, rgbdgmm::ColourBgr8, rgbdgmm::Depth16, Rule>, Backend>(
-            spec, options);
-    });
-}
-
-template <int M, class Backend>
-std::unique_ptr<AnySegmenter> make_modality(const SegmenterSpec& spec, const typename Backend::Options& options)
-{
-    using rgbdgmm::Mixtures;
-    using rgbdgmm::Policy;
+    rgbdgmm::AnySegmenterSpec s;
+    s.backend = spec.backend;
+    s.mixtures = spec.mixtures;
+    s.width = spec.width;
+    s.height = spec.height;
+    s.params = spec.params;
+    s.threads = spec.threads;
+    s.calibration = spec.calibration;
     switch (spec.modality) {
-    case Modality::rgb:
-        return make_adapter<Policy<Mixtures<M>, rgbdgmm::ColourBgr8, rgbdgmm::NoDepth>, Backend>(spec, options);
+    case Modality::rgb: break;
     case Modality::depth:
-        return make_adapter<Policy<Mixtures<M>, rgbdgmm::NoColour, rgbdgmm::Depth16>, Backend>(spec, options);
-    case Modality::augmented:
-        return make_adapter<Policy<Mixtures<M>, rgbdgmm::AugmentedBgrd, rgbdgmm::Depth16>, Backend>(spec, options);
+        s.colour = rgbdgmm::NoColour::name;
+        s.depth = rgbdgmm::Depth16::name;
+        break;
     case Modality::fused:
-        return make_fused<M, Backend>(spec, options);
+        s.depth = rgbdgmm::Depth16::name;
+        s.fusion = spec.fusion;
+        break;
+    case Modality::augmented:
+        s.colour = rgbdgmm::AugmentedBgrd::name;
+        s.depth = rgbdgmm::Depth16::name;
+        s.order = rgbdgmm::RegistrationOrder::raw_depth;
+        break;
     }
-    throw std::invalid_argument("unknown modality");
-}
-
-/// The backend's options from the command line: --threads for a backend
-/// whose Options have a thread count, the defaults otherwise.
-template <class Backend>
-typename Backend::Options options_for(const SegmenterSpec& spec)
-{
-    typename Backend::Options options{};
-    (void)spec;
-    if constexpr (rgbdgmm::has_thread_count<Backend>::value) options.threads = spec.threads;
-    return options;
+    return s;
 }
 
 template <class Backend>
 std::unique_ptr<AnySegmenter> make_on(const SegmenterSpec& spec)
 {
-    const typename Backend::Options options = options_for<Backend>(spec);
-    switch (spec.mixtures) {
-    case 3: return make_modality<3, Backend>(spec, options);
-    case 5: return make_modality<5, Backend>(spec, options);
-    default:
-        throw std::invalid_argument("--mixtures " + std::to_string(spec.mixtures) + ": this tool is built for 3 or 5");
-    }
+    if (!rgbdgmm::is_any_mixture_count(spec.mixtures))
+        throw std::invalid_argument("--mixtures " + std::to_string(spec.mixtures) + ": this tool is built for " +
+                                    rgbdgmm::any_mixture_counts_text());
+    return rgbdgmm::make_any_segmenter<ToolStreams, rgbdgmm::BackendList<Backend>>(any_spec(spec));
 }
 
 }  // namespace rgbdgmm_tool

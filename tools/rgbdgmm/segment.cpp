@@ -251,8 +251,8 @@ int run_segment(int argc, char** argv)
         for (int i = 0; i < frames; ++i) all.push_back(read_frame(*seq, i));
         for (int i = 0; i < frames; ++i) {
             const Clock::time_point t0 = Clock::now();
-            const rgbdgmm::Result& r = seg->apply(all[static_cast<std::size_t>(i)].colour,
-                                                  all[static_cast<std::size_t>(i)].depth);
+            const rgbdgmm::Result& r = seg->apply(rgbdgmm::view(all[static_cast<std::size_t>(i)].colour),
+                                                  rgbdgmm::view(all[static_cast<std::size_t>(i)].depth));
             seconds += seconds_since(t0);
             score(all[static_cast<std::size_t>(i)], r);
             pictures(all[static_cast<std::size_t>(i)], r);
@@ -262,7 +262,7 @@ int run_segment(int argc, char** argv)
         for (int i = 0; i < frames; ++i) {
             const io::FrameData f = read_frame(*seq, i);
             const Clock::time_point t0 = Clock::now();
-            const rgbdgmm::Result& r = seg->apply(f.colour, f.depth);
+            const rgbdgmm::Result& r = seg->apply(rgbdgmm::view(f.colour), rgbdgmm::view(f.depth));
             seconds += seconds_since(t0);
             io::write_mask(o.out, f.number, binary_mask(r.fused_mask));
             score(f, r);

@@ -108,7 +108,8 @@ typedef std::uint16_t rgbdgmm_u16;
 /* Host code whose types or loops depend on the lane count sits in an inline
  * namespace of this name (rgbdgmm::lanes16, ...): the scalar stage functions
  * and every engine that runs them, and with the backend tags every template
- * instantiated on them (Segmenter, StreamBatch). So
+ * instantiated on them (Segmenter, StreamBatch, AnySegmenterOf), and the
+ * OpenCV subtractors, which make their models on them. So
  * translation units compiled for different targets (hence lane counts) can
  * be linked into one program, each keeping its own inline bodies; the kernel
  * functions themselves are static. tests/lane_abi checks it. */

@@ -41,90 +41,97 @@
 #include <stdexcept>
 #include <string>
 
-#include <rgbdgmm/opencv/detail/any_model.hpp>
+#include <rgbdgmm/any_segmenter.hpp>
+#include <rgbdgmm/backends/all.hpp>
+#include <rgbdgmm/opencv.hpp>
 #include <rgbdgmm/state.hpp>
 
 namespace rgbdgmm {
 
 namespace detail {
 
-/// What both subtractors share: the parameters, the model (made on the
-/// first frame, when its size is known) and its file.
-class SubtractorCore {
-public:
-    explicit SubtractorCore(ModelSpec spec) : spec_(std::move(spec))
-    {
-        check_backend_name(spec_.backend);
-        with_mixtures(spec_.modes, [](auto) { return 0; });
-    }
+/// The layout pairs the subtractors offer: MOG2's BGR or grey frames, and BGR
+/// with either depth layout (each with every fusion rule).
+using SubtractorStreams = StreamList<Streams<ColourBgr8, NoDepth>, Streams<Gray8, NoDepth>, Streams<ColourBgr8, Depth16>,
+                                     Streams<ColourBgr8, DepthMetres32>>;
 
-    /// The model for frames of this size and these types: the current one,
-    /// or a new one where the size or a type changed (MOG2's re-initialisation).
-    /// Checks everything first; on an error the current model stays.
-    AnyModel& model_for(int width, int height, int colour_type, int depth_type, double learning_rate)
-    {
-        validate(params_);
-        validate_learning_rate(learning_rate);
-        if (!model_ || model_->width() != width || model_->height() != height || spec_.colour_type != colour_type ||
-            spec_.depth_type != depth_type) {
-            ModelSpec spec = spec_;
-            spec.colour_type = colour_type;
-            spec.depth_type = depth_type;
-            model_ = make_model(spec, width, height, params_);
-            spec_ = spec;
-        }
-        return *model_;
-    }
+inline void check_mixtures(int modes)
+{
+    if (!is_any_mixture_count(modes))
+        throw std::invalid_argument("rgbdgmm: nmixtures = " + std::to_string(modes) + "; the subtractor is built for " +
+                                    any_mixture_counts_text());
+}
 
-    void set_modes(int modes)
-    {
-        with_mixtures(modes, [](auto) { return 0; });
-        if (modes == spec_.modes) return;
-        spec_.modes = modes;
-        model_.reset();
-    }
+/// The colour layout of a frame type: CV_8UC3 BGR like MOG2's frames, CV_8UC1
+/// grey (MOG2's one-channel model).
+inline const char* colour_types_text() { return "CV_8UC3 (BGR) or CV_8UC1 (grey)"; }
+inline bool colour_type_ok(int type) { return type == CV_8UC3 || type == CV_8UC1; }
+inline std::string colour_layout_of(int type)
+{
+    if (type == CV_8UC3) return ColourBgr8::name;
+    if (type == CV_8UC1) return Gray8::name;
+    throw std::invalid_argument("rgbdgmm: colour frame of type " + cv::typeToString(type) + "; expected " +
+                                colour_types_text());
+}
 
-    void save(const std::string& path) const
-    {
-        if (path.empty()) throw std::invalid_argument(std::string("rgbdgmm: saveModel: ") + file_problem_empty());
-        if (!model_) throw std::invalid_argument("rgbdgmm: saveModel: there is no model yet; apply() a frame first");
-        save_state(model_->state(), path);
-    }
+/// The depth layout of a frame type: CV_16UC1 millimetres, CV_32FC1 metres.
+inline const char* depth_types_text() { return "CV_16UC1 (millimetres) or CV_32FC1 (metres)"; }
+inline bool depth_type_ok(int type) { return type == CV_16UC1 || type == CV_32FC1; }
+inline std::string depth_layout_of(int type)
+{
+    if (type == CV_16UC1) return Depth16::name;
+    if (type == CV_32FC1) return DepthMetres32::name;
+    throw std::invalid_argument("rgbdgmm: depth frame of type " + cv::typeToString(type) + "; expected " +
+                                depth_types_text());
+}
 
-    /// A model of the file's policy and size, for frames of the layouts it
-    /// names; the parameters stay this subtractor's own.
-    void load(const std::string& path)
-    {
-        if (path.empty()) throw std::invalid_argument(std::string("rgbdgmm: loadModel: ") + file_problem_empty());
-        const State s = load_state(path);
-        const StatePolicy& p = s.policy;
-        const bool rgbd = spec_.depth_type >= 0 || !spec_.fusion.empty();
-        const int colour_type = cv_type_of_layout(p.colour);
-        const int depth_type = p.depth == NoDepth::name ? -1 : cv_type_of_layout(p.depth);
-        const bool fits = rgbd ? (colour_type == CV_8UC3 && depth_type >= 0 && p.fusion == spec_.fusion)
-                               : (colour_type >= 0 && p.depth == NoDepth::name);
-        if (!fits)
-            throw std::invalid_argument("rgbdgmm: loadModel: " + path + " holds a model of " + p.describe() +
-                                        "; this subtractor takes " +
-                                        (rgbd ? "ColourBgr8 with Depth16 or DepthMetres32, fusion " + spec_.fusion
-                                              : std::string("ColourBgr8 or Gray8 without depth")));
-        ModelSpec spec = spec_;
-        spec.modes = p.modes;
-        spec.colour_type = colour_type;
-        spec.depth_type = depth_type;
-        std::unique_ptr<AnyModel> m = make_model(spec, s.colour.width, s.colour.height, params_);
-        m->set_state(s);
-        model_ = std::move(m);
-        spec_ = spec;
-    }
+/// The frame type of a layout a saved state names; -1 for none of ours.
+inline int cv_type_of_layout(const std::string& name)
+{
+    if (name == ColourBgr8::name) return CV_8UC3;
+    if (name == Gray8::name) return CV_8UC1;
+    if (name == Depth16::name) return CV_16UC1;
+    if (name == DepthMetres32::name) return CV_32FC1;
+    return -1;
+}
 
-    Params params_;
-    ModelSpec spec_;
-    std::unique_ptr<AnyModel> model_;
-
-private:
-    static const char* file_problem_empty() { return "an empty path; expected a file name"; }
+/// What a subtractor's model is made of, by frame types.
+struct ModelSpec {
+    std::string backend = "scalar";
+    int modes = 5;
+    int colour_type = CV_8UC3;
+    int depth_type = -1;  ///< -1: colour only (MOG2)
+    std::string fusion;   ///< RGB-D only: a rule of BuiltInFusionRules
+    std::optional<Calibration> calibration;
+    RegistrationOrder order = RegistrationOrder::foreground;
 };
+
+/// The model of spec's policy for frames of width x height (colour frame
+/// size; a calibration fixes both sizes itself). A template, so that only a
+/// program that makes a model compiles the policies.
+template <class Backends = BuiltBackends>
+std::unique_ptr<AnySegmenter> make_model(const ModelSpec& spec, int width, int height, const Params& params)
+{
+    check_mixtures(spec.modes);  // a saved state's count, in this message
+    AnySegmenterSpec s;
+    s.backend = spec.backend;
+    s.mixtures = spec.modes;
+    s.width = width;
+    s.height = height;
+    s.params = params;
+    if (spec.depth_type < 0) {
+        s.colour = colour_layout_of(spec.colour_type);
+    } else {
+        if (spec.colour_type != CV_8UC3)
+            throw std::invalid_argument("rgbdgmm: colour frame of type " + cv::typeToString(spec.colour_type) +
+                                        "; the RGB-D subtractor expects CV_8UC3 (BGR)");
+        s.depth = depth_layout_of(spec.depth_type);
+        s.fusion = spec.fusion;
+        s.calibration = spec.calibration;
+        s.order = spec.order;
+    }
+    return make_any_segmenter<SubtractorStreams, Backends>(s);
+}
 
 inline void copy_plane(const Plane<std::uint8_t>& p, cv::OutputArray out)
 {
@@ -146,6 +153,108 @@ inline cv::Mat frame_of(cv::InputArray in, const char* what, const char* expecte
 }
 
 }  // namespace detail
+
+// The subtractors make their models on the backends, whose code depends on
+// the lane count: they are in the lane namespace too (kernel/compat.h).
+inline namespace RGBDGMM_LANE_ABI {
+
+/// What both subtractors share: the parameters, the model (made on the
+/// first frame, when its size is known) and its file.
+class SubtractorCore {
+public:
+    using ModelSpec = detail::ModelSpec;
+
+    explicit SubtractorCore(ModelSpec spec) : spec_(std::move(spec))
+    {
+        with_backend<BuiltBackends>(spec_.backend, [](auto) { return 0; });  // its message where not built
+        detail::check_mixtures(spec_.modes);
+    }
+
+    /// The model for frames of this size and these types: the current one,
+    /// or a new one where the size or a type changed (MOG2's re-initialisation).
+    /// Checks everything first; on an error the current model stays.
+    AnySegmenter& model_for(int width, int height, int colour_type, int depth_type, double learning_rate)
+    {
+        validate(params_);
+        validate_learning_rate(learning_rate);
+        if (!model_ || model_->width() != width || model_->height() != height || spec_.colour_type != colour_type ||
+            spec_.depth_type != depth_type) {
+            ModelSpec spec = spec_;
+            spec.colour_type = colour_type;
+            spec.depth_type = depth_type;
+            model_ = detail::make_model(spec, width, height, params_);
+            spec_ = spec;
+        }
+        return *model_;
+    }
+
+    /// Frames through the model, under this subtractor's parameters.
+    const Result& apply(AnySegmenter& m, const cv::Mat& colour, const cv::Mat& depth, double learning_rate)
+    {
+        return m.apply(view(colour), view(depth), params_, learning_rate);
+    }
+    /// The model's backgrounds under this subtractor's parameters (MOG2 reads
+    /// backgroundRatio when asked).
+    Plane<std::uint8_t> background_colour() const
+    {
+        model_->set_params(params_);
+        return model_->background_colour();
+    }
+    Plane<std::uint16_t> background_depth() const
+    {
+        model_->set_params(params_);
+        return model_->background_depth();
+    }
+
+    void set_modes(int modes)
+    {
+        detail::check_mixtures(modes);
+        if (modes == spec_.modes) return;
+        spec_.modes = modes;
+        model_.reset();
+    }
+
+    void save(const std::string& path) const
+    {
+        if (path.empty()) throw std::invalid_argument(std::string("rgbdgmm: saveModel: ") + file_problem_empty());
+        if (!model_) throw std::invalid_argument("rgbdgmm: saveModel: there is no model yet; apply() a frame first");
+        save_state(model_->state(), path);
+    }
+
+    /// A model of the file's policy and size, for frames of the layouts it
+    /// names; the parameters stay this subtractor's own.
+    void load(const std::string& path)
+    {
+        if (path.empty()) throw std::invalid_argument(std::string("rgbdgmm: loadModel: ") + file_problem_empty());
+        const State s = load_state(path);
+        const StatePolicy& p = s.policy;
+        const bool rgbd = spec_.depth_type >= 0 || !spec_.fusion.empty();
+        const int colour_type = detail::cv_type_of_layout(p.colour);
+        const int depth_type = p.depth == NoDepth::name ? -1 : detail::cv_type_of_layout(p.depth);
+        const bool fits = rgbd ? (colour_type == CV_8UC3 && depth_type >= 0 && p.fusion == spec_.fusion)
+                               : (colour_type >= 0 && p.depth == NoDepth::name);
+        if (!fits)
+            throw std::invalid_argument("rgbdgmm: loadModel: " + path + " holds a model of " + p.describe() +
+                                        "; this subtractor takes " +
+                                        (rgbd ? "ColourBgr8 with Depth16 or DepthMetres32, fusion " + spec_.fusion
+                                              : std::string("ColourBgr8 or Gray8 without depth")));
+        ModelSpec spec = spec_;
+        spec.modes = p.modes;
+        spec.colour_type = colour_type;
+        spec.depth_type = depth_type;
+        std::unique_ptr<AnySegmenter> m = detail::make_model(spec, s.colour.width, s.colour.height, params_);
+        m->set_state(s);
+        model_ = std::move(m);
+        spec_ = spec;
+    }
+
+    Params params_;
+    ModelSpec spec_;
+    std::unique_ptr<AnySegmenter> model_;
+
+private:
+    static const char* file_problem_empty() { return "an empty path; expected a file name"; }
+};
 
 /// cv::BackgroundSubtractorMOG2 on rgbdgmm's colour mixture (see the top of this file).
 class MOG2Subtractor : public cv::BackgroundSubtractorMOG2 {
@@ -169,8 +278,8 @@ public:
         if (!detail::colour_type_ok(frame.type()))
             throw std::invalid_argument("rgbdgmm: colour frame of type " + cv::typeToString(frame.type()) + "; expected " +
                                         detail::colour_types_text());
-        detail::AnyModel& m = core_.model_for(frame.cols, frame.rows, frame.type(), -1, learningRate);
-        detail::copy_plane(m.apply(frame, cv::Mat(), core_.params_, learningRate).fused_mask, fgmask);
+        AnySegmenter& m = core_.model_for(frame.cols, frame.rows, frame.type(), -1, learningRate);
+        detail::copy_plane(core_.apply(m, frame, cv::Mat(), learningRate).fused_mask, fgmask);
     }
 
     /// Empty before the first frame, as MOG2's.
@@ -180,7 +289,7 @@ public:
             backgroundImage.release();
             return;
         }
-        detail::copy_plane(core_.model_->background_colour(core_.params_), backgroundImage);
+        detail::copy_plane(core_.background_colour(), backgroundImage);
     }
 
     // Each setter checks its value first (set_checked): see the top of this file.
@@ -337,7 +446,7 @@ private:
     MixtureParams& colour() { return core_.params_.colour; }
     const MixtureParams& colour() const { return core_.params_.colour; }
 
-    detail::SubtractorCore core_;
+    SubtractorCore core_;
 };
 
 /// The drop-in for cv::createBackgroundSubtractorMOG2, on the backend named
@@ -402,8 +511,8 @@ public:
             width = core_.spec_.calibration->colour.width;
             height = core_.spec_.calibration->colour.height;
         }
-        detail::AnyModel& m = core_.model_for(width, height, CV_8UC3, d.type(), learningRate);
-        const Result& r = m.apply(c, d, core_.params_, learningRate);
+        AnySegmenter& m = core_.model_for(width, height, CV_8UC3, d.type(), learningRate);
+        const Result& r = core_.apply(m, c, d, learningRate);
         colour_mask_ = to_mat(r.colour_mask).clone();
         depth_mask_ = to_mat(r.depth_mask_in_colour_frame()).clone();
         detail::copy_plane(r.fused_mask, fgmask);
@@ -413,13 +522,13 @@ public:
     void getBackgroundImage(cv::OutputArray backgroundImage) const override
     {
         if (!core_.model_) return backgroundImage.release();
-        detail::copy_plane(core_.model_->background_colour(core_.params_), backgroundImage);
+        detail::copy_plane(core_.background_colour(), backgroundImage);
     }
     /// The depth background in mm (CV_16UC1, the depth model's grid); empty before the first frame.
     void getDepthBackgroundImage(cv::OutputArray backgroundImage) const
     {
         if (!core_.model_) return backgroundImage.release();
-        to_mat(core_.model_->background_depth(core_.params_)).copyTo(backgroundImage);
+        to_mat(core_.background_depth()).copyTo(backgroundImage);
     }
     /// The last frame's colour mask (0 / 255, 127 = shadow) and depth mask in
     /// the colour frame (registered where there is a calibration).
@@ -462,7 +571,7 @@ private:
         return s;
     }
 
-    detail::SubtractorCore core_;
+    SubtractorCore core_;
     cv::Mat colour_mask_, depth_mask_;
 };
 
@@ -476,4 +585,5 @@ inline cv::Ptr<BackgroundSubtractorRGBD> createBackgroundSubtractorRGBD(
     return cv::makePtr<BackgroundSubtractorRGBD>(fusion, backend, calibration, params, nmixtures);
 }
 
+}  // namespace RGBDGMM_LANE_ABI
 }  // namespace rgbdgmm
