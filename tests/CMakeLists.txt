@@ -126,6 +126,8 @@ endif()
 rgbdgmm_add_test(backends test_backends.cpp LIBS rgbdgmm::backends)
 rgbdgmm_add_test(registration_backends test_registration_backends.cpp LIBS rgbdgmm::backends)
 rgbdgmm_add_test(stream_batch test_stream_batch.cpp LIBS rgbdgmm::backends)
+# The run-time choice of policy and backend (any_segmenter.hpp) against the Segmenter it names.
+rgbdgmm_add_test(any_segmenter test_any_segmenter.cpp LIBS rgbdgmm::threaded)
 # One call at a time on one Segmenter or StreamBatch; a concurrent call is refused.
 rgbdgmm_add_test(exclusive_use test_exclusive_use.cpp LIBS Threads::Threads)
 set_tests_properties(exclusive_use PROPERTIES TIMEOUT 60)  # an unrefused call would wait at the gate for ever
