@@ -186,7 +186,7 @@ TEST_CASE("ChromaFusion: depth vetoes only what a change of light explains")
     CHECK(kernel_float(src, "colour_alone") == 4.0f);
     CHECK(kernel_float(src, "still_chi2") == 6.0f);
     CHECK(kernel_float(src, "relit_chi2") == 221.0f / 16.0f);
-    CHECK(kernel_float(src, "hue_min") == 24.0f / 1024.0f);
+    CHECK(kernel_float(src, "hue_min") == 32.0f / 1024.0f);
     CHECK(kernel_float(src, "relight_share") == 102.0f / 1024.0f);
     CHECK(std::string(R::name) == "chroma");
 }
