@@ -58,7 +58,6 @@ struct Mixtures {
 template <int K>
 struct Hysteresis {
     static_assert(K >= 1 && K <= 127, "rgbdgmm::Hysteresis<K>: K must be between 1 and 127 (the counter is 8-bit)");
-    static constexpr int length = K;
     static constexpr int counter_limit = K;
     static constexpr bool uses_frame_context = false;
     static constexpr const char* name = "list1";

@@ -19,7 +19,6 @@
 #pragma OPENCL FP_CONTRACT OFF
 #define RGBDGMM_GLOBAL __global
 #define RGBDGMM_INLINE inline
-#define RGBDGMM_SQRT(x) sqrt(x)
 typedef char rgbdgmm_i8;
 typedef uchar rgbdgmm_u8;
 typedef ushort rgbdgmm_u16;
@@ -29,7 +28,6 @@ typedef ushort rgbdgmm_u16;
 #include <cstring>
 #define RGBDGMM_GLOBAL
 #define RGBDGMM_INLINE static inline
-#define RGBDGMM_SQRT(x) std::sqrt(x)
 typedef std::int8_t rgbdgmm_i8;
 typedef std::uint8_t rgbdgmm_u8;
 typedef std::uint16_t rgbdgmm_u16;

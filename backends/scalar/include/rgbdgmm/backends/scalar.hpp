@@ -1,6 +1,7 @@
-// rgbdgmm/backends/scalar.hpp - the reference backend: one pixel at a time,
-// in row-major order, on the calling thread. Every other backend is checked
-// against it byte for byte.
+// rgbdgmm/backends/scalar.hpp - the reference backend: the rows in order on
+// the calling thread, each row's pixels RGBDGMM_LANES at a time in SIMD lanes
+// (kernel/compat.h; the lane count changes no byte). Every other backend is
+// checked against it byte for byte.
 //
 // The stage functions below are the backend's whole arithmetic; each runs a
 // range of rows and touches only those rows' pixels, so a parallel backend can

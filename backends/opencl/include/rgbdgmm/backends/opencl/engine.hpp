@@ -201,7 +201,6 @@ struct OpenCLBackend {
             if constexpr (P::fuses) fuse_stage(s, depth_in);
             clFlush(compute_.get());
             download(s);
-            s.busy = true;
             ++head_;
         }
 
@@ -492,7 +491,6 @@ struct OpenCLBackend {
                 copy(s.fused_mask, out.fused_mask);
             else
                 out.fused_mask.data = P::has_colour ? out.colour_mask.data : out.depth_mask.data;
-            s.busy = false;
             s.direct = nullptr;
             s.ev_up_colour.reset();
             s.ev_up_depth.reset();

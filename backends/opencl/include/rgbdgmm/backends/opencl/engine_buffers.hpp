@@ -70,7 +70,6 @@ struct Slot {
     /// Foreground order: the registered planes (colour grid).
     Staged registered_mm, registered_mask, registered_margin;
     Event ev_up_colour, ev_up_depth, ev_compute, ev_download;
-    bool busy = false;
     bool registered = false;  ///< this frame downloads the registered planes
     /// A synchronous frame's Result: the downloads go straight into its
     /// planes instead of through the staging (one copy less); null otherwise.
