@@ -142,7 +142,7 @@ TEST_CASE("ChromaFusion: depth vetoes only what a change of light explains")
     CHECK(fuse_once<R>(tinted(no_reading(0, 2.0f), 500.0f, 1.0f, 0.0f)) == 0);
     // Without a reading a change of colour counts even when the margin is small.
     CHECK(fuse_once<R>(tinted(no_reading(1, 1.0f), still, 0.0f, 0.0f)) == 1);
-    // While the frame is being relit (share above 102/1024) the hue turn
+    // While the frame is being relit (share above 64/1024) the hue turn
     // beyond the noise, hue (1 - relit_chi2 / chroma), must reach hue_min,
     // in the noise band and without a reading too. A bright pixel (chroma
     // 100 relit_chi2: the noise's share is 1 %) needs hue_min / 0.99 ...
@@ -164,8 +164,8 @@ TEST_CASE("ChromaFusion: depth vetoes only what a change of light explains")
     CHECK(fuse_once<R>(tinted(no_reading(1, 100.0f), 0.0f, 0.0f, relit)) == 0);
     CHECK(fuse_once<R>(tinted(no_reading(1, 100.0f), bright, 0.1f, relit)) == 1);
     // The share must exceed the limit: at it, the frame counts as still.
-    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.1f), still, 0.0f, 102.0f / 1024.0f)) == 1);
-    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.1f), still, 0.0f, std::nextafter(102.0f / 1024.0f, 1.0f))) == 0);
+    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.1f), still, 0.0f, 64.0f / 1024.0f)) == 1);
+    CHECK(fuse_once<R>(tinted(seen(1, 2.0f, 0.1f), still, 0.0f, std::nextafter(64.0f / 1024.0f, 1.0f))) == 0);
     // A clear depth foreground wins however relit the frame.
     CHECK(fuse_once<R>(tinted(seen(0, 0.0f, 1.0f), 0.0f, 0.0f, 1.0f)) == 1);
     // Before colour has a background mode nothing is known (FLT_MAX): its claim counts.
@@ -187,7 +187,7 @@ TEST_CASE("ChromaFusion: depth vetoes only what a change of light explains")
     CHECK(kernel_float(src, "still_chi2") == 6.0f);
     CHECK(kernel_float(src, "relit_chi2") == 221.0f / 16.0f);
     CHECK(kernel_float(src, "hue_min") == 32.0f / 1024.0f);
-    CHECK(kernel_float(src, "relight_share") == 102.0f / 1024.0f);
+    CHECK(kernel_float(src, "relight_share") == 64.0f / 1024.0f);
     CHECK(std::string(R::name) == "chroma");
 }
 

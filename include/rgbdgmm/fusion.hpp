@@ -183,11 +183,11 @@ struct ChromaRule {
 
 /// Depth as MarginFusion reads it; against a depth background, colour
 /// counts in a still frame where noise alone would reach its chroma at
-/// fewer than 5 % of pixels (chi-square 6), and while more than 10 % of the
+/// fewer than 5 % of pixels (chi-square 6), and while more than 1/16 of the
 /// frame is being relit, where its hue turns by 10 degrees (tan^2 >=
 /// 32/1024) beyond what noise explains at 0.1 % (chi-square 13.8). README,
 /// "Thresholds from the noise", derives them.
-struct ChromaFusion : ChromaRule<16, 8, 64, 96, 221, 32, 102> {
+struct ChromaFusion : ChromaRule<16, 8, 64, 96, 221, 32, 64> {
     static constexpr const char* name = "chroma";
 };
 
