@@ -196,7 +196,7 @@ private:
     /// band starting at row y0 sends the samples it does not own there, so
     /// no two bands write one slot; a cache line apart, so that bands on
     /// different threads do not contend for one line either.
-    static constexpr std::size_t spare_stride = 64 / sizeof(rgbdgmm_u32);
+    static constexpr std::size_t spare_stride = RGBDGMM_REG_SPARE_STRIDE;
     std::size_t spare_slot(int y0) const { return row_spare_ + spare_stride * static_cast<std::size_t>(y0); }
     static void project_range(const rgbdgmm_reg_params& params, int i0, int i1, const float* __restrict dx,
                               const float* __restrict dy, const float* __restrict dz, const float* __restrict mm,
@@ -453,7 +453,7 @@ inline void RegistrationPasses::project_range(const rgbdgmm_reg_params& params, 
                                               rgbdgmm_u32* __restrict tg, rgbdgmm_u32* __restrict zb)
 {
     const rgbdgmm_reg_params p = params;
-    constexpr int block = 16;
+    constexpr int block = RGBDGMM_REG_SAMPLES;
     int i = i0;
     for (; i + block <= i1; i += block)
         for (int k = 0; k < block; ++k) {

@@ -222,7 +222,6 @@ __kernel void rgbdgmm_reg_claim_stage(__global const uint* target, __global cons
  * RGBDGMM_REG_SAMPLES neighbouring ones per work-item: a whole block is a
  * loop of a constant count without branches, which the device compiler
  * vectorises as the host's compiler does RegistrationPasses::project_range... */
-#define RGBDGMM_REG_SAMPLES 16
 __kernel void rgbdgmm_reg_sample_stage(rgbdgmm_reg_params p, __global const float* dir_x, __global const float* dir_y,
                                        __global const float* dir_z, __global const RGBDGMM_DEPTH_T* depth,
                                        __global float* mm, __global uint* target, __global uint* zbits, int depth_pixels)
@@ -259,8 +258,8 @@ __kernel void rgbdgmm_reg_row_range_stage(__global const uint* target, int depth
 }
 
 /* ... then the nearest sample of each colour pixel, one work-item per band of
- * band_rows colour rows; band b's spare slot is zkey[colour pixels + 16 b]
- * (a cache line apart from the next band's). */
+ * band_rows colour rows; band b's spare slot is
+ * zkey[colour pixels + RGBDGMM_REG_SPARE_STRIDE b]. */
 __kernel void rgbdgmm_reg_nearest_stage(rgbdgmm_reg_params p, int band_rows, int with_winner,
                                         __global const uint* row_first, __global const uint* row_end,
                                         __global const uint* target, __global const uint* zbits, __global uint* zkey,
@@ -273,7 +272,7 @@ __kernel void rgbdgmm_reg_nearest_stage(rgbdgmm_reg_params p, int band_rows, int
     const uint lo = (uint)(y0 * p.colour_width);
     const uint span = (uint)((y1 - y0) * p.colour_width);
     for (uint j = lo; j < lo + span; ++j) zkey[j] = RGBDGMM_REG_NONE;
-    const uint spare = (uint)(p.colour_width * p.colour_height + 16 * b);
+    const uint spare = (uint)(p.colour_width * p.colour_height + RGBDGMM_REG_SPARE_STRIDE * b);
     rgbdgmm_reg_nearest_band(p.depth_width, p.depth_height, row_first, row_end, target, zbits, zkey, winner, lo, span,
                              spare, with_winner);
 }

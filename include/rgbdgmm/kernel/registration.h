@@ -62,6 +62,16 @@
  * pixel that lands nowhere. Larger than the bits of any finite float. */
 #define RGBDGMM_REG_NONE 0xFFFFFFFFu
 
+/* Samples projected per block: a loop of this constant count without
+ * branches, which the host's compiler (RegistrationPasses::project_range)
+ * and the device's (one block per work-item of the sample stage) vectorise. */
+#define RGBDGMM_REG_SAMPLES 16
+
+/* Distance between two bands' spare slots past the image (in zkey and
+ * winner; rgbdgmm_reg_nearest_band): one 64-byte cache line of u32, so bands
+ * on different threads never contend for one line. */
+#define RGBDGMM_REG_SPARE_STRIDE 16
+
 /* Every member is 4 bytes (int or float), so the struct has one layout in
  * C++ and OpenCL C and can be passed by value as a kernel argument. Kernels
  * take a pointer to a private copy (in OpenCL: the address of the by-value

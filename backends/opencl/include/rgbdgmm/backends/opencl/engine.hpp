@@ -364,7 +364,7 @@ struct OpenCLBackend {
             cl_kernel k = sample_kernel_.get();
             opencl::set_args(k, reg.params(), reg_.dir_x.get(), reg_.dir_y.get(), reg_.dir_z.get(), depth,
                              reg_.mm.get(), reg_.target.get(), reg_.zbits.get(), cl_int(reg_.depth_pixels));
-            launch("sample", k, round_up((reg_.depth_pixels + 15) / 16, 64), nullptr, {after});  // RGBDGMM_REG_SAMPLES each
+            launch("sample", k, round_up((reg_.depth_pixels + RGBDGMM_REG_SAMPLES - 1) / RGBDGMM_REG_SAMPLES, 64), nullptr, {after});
             cl_kernel r = row_range_kernel_.get();
             opencl::set_args(r, reg_.target.get(), cl_int(reg.depth_width()), cl_int(reg.depth_height()),
                              reg_.row_first.get(), reg_.row_end.get());
@@ -431,10 +431,10 @@ struct OpenCLBackend {
             reg_.target = make_buffer(c, CL_MEM_READ_WRITE, nd * sizeof(cl_uint));
             reg_.zbits = make_buffer(c, CL_MEM_READ_WRITE, nd * sizeof(cl_uint));
             // Banded: about 64 bands (a few per thread on the CPUs that run
-            // them), each with its spare slot past the image, 16 apart.
+            // them), each with its spare slot past the image.
             reg_.band_rows = (reg.colour_height() + 63) / 64;
             reg_.bands = (reg.colour_height() + reg_.band_rows - 1) / reg_.band_rows;
-            const std::size_t slots = nc + (banded_ ? 16 * static_cast<std::size_t>(reg_.bands) : 0);
+            const std::size_t slots = nc + (banded_ ? RGBDGMM_REG_SPARE_STRIDE * static_cast<std::size_t>(reg_.bands) : 0);
             reg_.zkey = make_buffer(c, CL_MEM_READ_WRITE, slots * sizeof(cl_uint));
             reg_.winner = make_buffer(c, CL_MEM_READ_WRITE, slots * sizeof(cl_uint));
             reg_.row_first = make_buffer(c, CL_MEM_READ_WRITE, static_cast<std::size_t>(reg.depth_height()) * sizeof(cl_uint));
