@@ -226,7 +226,7 @@ TEST_CASE("a fronto-parallel plane under a pure x translation shifts by fx*tx/Z"
             } else {
                 REQUIRE(o.depth[j] == 0.0f);
                 REQUIRE(o.label[j] == 0);
-                REQUIRE(o.margin[j] == -1.0f);
+                REQUIRE(o.margin[j] == RGBDGMM_MARGIN_NO_READING);
             }
         }
     CHECK(filled == 200 * 150);
@@ -388,7 +388,7 @@ TEST_CASE("exact depth ties go to the smallest depth-pixel index, in every order
     const std::size_t nd = r.depth_pixels(), nc = r.colour_pixels();
     // Independent check: among the depth pixels landing on colour pixel j,
     // the smallest index supplies the margin.
-    std::vector<float> expect(nc, -1.0f);
+    std::vector<float> expect(nc, RGBDGMM_MARGIN_NO_READING);
     for (std::size_t i = 0; i < nd; ++i) {
         float zc = 0.0f;
         const rgbdgmm_reg_params p = r.params();
@@ -441,7 +441,7 @@ TEST_CASE("depth pixels without a reading send nothing")
             const std::size_t j = std::size_t(10) * 64 + 10 + k;
             CHECK(o.depth[j] == 0.0f);
             CHECK(o.label[j] == 0);
-            CHECK(o.margin[j] == -1.0f);
+            CHECK(o.margin[j] == RGBDGMM_MARGIN_NO_READING);
         }
         CHECK(o.depth[std::size_t(10) * 64 + 14] == 1000.0f);
         CHECK(o.label[std::size_t(10) * 64 + 14] == 255);
@@ -464,7 +464,7 @@ TEST_CASE("identity calibration is the identity mapping, with or without the sho
         const bool ok = f.depth[i] > 0.0f && std::isfinite(f.depth[i]);
         REQUIRE(a.depth[i] == (ok ? f.depth[i] : 0.0f));
         REQUIRE(a.label[i] == (ok ? f.label[i] : 0));
-        REQUIRE(a.margin[i] == (ok ? f.margin[i] : -1.0f));
+        REQUIRE(a.margin[i] == (ok ? f.margin[i] : RGBDGMM_MARGIN_NO_READING));
     }
     std::vector<float> da(slow.colour_pixels()), db(fast.colour_pixels());
     slow.register_depth(f.depth.data(), da.data());

@@ -438,7 +438,7 @@ TEST_CASE("parameters are checked as the floats the kernels read")
         for (auto& v : s.mm) v = static_cast<std::uint16_t>(v == 0 ? 0 : 65535 - (v & 7));
         const Result& r = seg.apply(s.colour(), s.depth16());
         for (float m : r.colour_margin.data) REQUIRE(std::isfinite(m));
-        for (float m : r.depth_margin.data) REQUIRE((std::isfinite(m) || m == -1.0f));
+        for (float m : r.depth_margin.data) REQUIRE((std::isfinite(m) || m == RGBDGMM_MARGIN_NO_READING));
     }
     CHECK(state_problem(seg.state(), 3) == "");
 }

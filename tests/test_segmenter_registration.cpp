@@ -83,7 +83,7 @@ TEST_CASE("registering the depth foreground: the box lands 4 px right, the wall 
             CHECK((r.depth_mask_in_colour_frame().at(x, y) == 255) == in_box(x, y, 14));
             // no sample: column 0 (the wall moved right) and the box's occlusion shadow x in [11, 14)
             const bool gap = x == 0 || (y >= 10 && y < 20 && x >= 11 && x < 14);
-            CHECK((r.registered_depth_margin.at(x, y) == -1.0f) == gap);
+            CHECK((r.registered_depth_margin.at(x, y) == RGBDGMM_MARGIN_NO_READING) == gap);
             CHECK(r.registered_depth_mm.at(x, y) == doctest::Approx(gap ? 0.0 : (in_box(x, y, 14) ? 1000.0 : 4000.0)));
             // colour and registered depth agree on the box: fused foreground exactly there
             CHECK((r.fused_mask.at(x, y) == 255) == in_box(x, y, 14));

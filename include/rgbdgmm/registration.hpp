@@ -262,8 +262,8 @@ public:
 
     /// Order (a): registers the depth mixture's output. Inputs in the depth
     /// grid (depth_mm: 0 = no reading; label 0/255; margin), outputs in the
-    /// colour grid (depth mm 0 = none; label 0 where none; margin -1.0f where
-    /// none).
+    /// colour grid (depth mm 0 = none; label 0 where none; margin
+    /// RGBDGMM_MARGIN_NO_READING where none).
     void run(const float* depth_mm, const std::uint8_t* label, const float* margin, float* out_depth_mm,
              std::uint8_t* out_label, float* out_margin)
     {
@@ -273,7 +273,7 @@ public:
                 const bool ok = rgbdgmm_reg_has_depth(depth_mm[j]);
                 out_depth_mm[j] = ok ? depth_mm[j] : 0.0f;
                 out_label[j] = ok ? label[j] : std::uint8_t(0);
-                out_margin[j] = ok ? margin[j] : -1.0f;
+                out_margin[j] = ok ? margin[j] : RGBDGMM_MARGIN_NO_READING;
             }
             return;
         }
@@ -523,7 +523,7 @@ inline void RegistrationPasses::resolve_rows(const Registration& reg, const std:
         const float mar = margin[src];
         out_depth_mm[j] = has ? rgbdgmm_reg_bits_float(k) : 0.0f;
         out_label[j] = has ? lab : std::uint8_t(0);
-        out_margin[j] = has ? mar : -1.0f;
+        out_margin[j] = has ? mar : RGBDGMM_MARGIN_NO_READING;
         empty[n_empty] = j;
         n_empty += has ? 0 : 1;
     }

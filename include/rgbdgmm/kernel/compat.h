@@ -206,6 +206,10 @@ RGBDGMM_INLINE RGBDGMM_HOT rgbdgmm_vf rgbdgmm_vmaxf(rgbdgmm_vf a, rgbdgmm_vf b) 
 
 /* Largest finite float: the "no evidence" value of a margin. */
 #define RGBDGMM_FLT_MAX 3.402823466e+38f
+/* Margin reported for a depth pixel with no reading: by the depth mixture
+ * (pixel.h) and by registration where no sample lands (registration.h), which
+ * share this header alone. */
+#define RGBDGMM_MARGIN_NO_READING (-1.0f)
 /* Same value as C's FLT_EPSILON, spelled out so both dialects agree. */
 #define RGBDGMM_FLT_EPSILON 1.192092896e-07f
 

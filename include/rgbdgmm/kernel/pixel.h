@@ -23,9 +23,6 @@
  * is on the product, so a device that flushes denormals to zero agrees. */
 #define RGBDGMM_DEPTH_MIN_MM 1.0f
 
-/* Margin reported for a depth pixel with no reading. */
-#define RGBDGMM_MARGIN_NO_READING (-1.0f)
-
 /* ---- Colour loaders: a row of a layout's pixels -> observations ----
  * Every colour layout is observed in blue, green, red order (or grey alone),
  * so that one scene gives one model whatever order its pixels come in. */

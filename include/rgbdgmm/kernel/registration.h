@@ -26,7 +26,8 @@
  *                  itself, or with crack fill on an empty pixel, a neighbour
  *                  (rgbdgmm_reg_crack_source); depth = float(zkey[s]),
  *                  label = label_in[winner[s]], margin = margin_in[winner[s]];
- *                  no source: depth 0, label 0, margin -1.0f. Reads only the
+ *                  no source: depth 0, label 0, margin
+ *                  RGBDGMM_MARGIN_NO_READING. Reads only the
  *                  buffers of passes 1-2, so the crack fill is a pure
  *                  function of them.
  * Each pass must finish before the next starts (one kernel launch each, or
@@ -327,7 +328,8 @@ RGBDGMM_INLINE RGBDGMM_HOT int rgbdgmm_reg_crack_source(const rgbdgmm_reg_params
 }
 
 /* Pass 3 for colour pixel (x, y): depth (mm, 0 = none), the winning depth
- * pixel's label (0 if none) and margin (-1.0f if none). fill: 0 or 1. */
+ * pixel's label (0 if none) and margin (RGBDGMM_MARGIN_NO_READING if none).
+ * fill: 0 or 1. */
 RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_reg_resolve(const rgbdgmm_reg_params* p, int x, int y, int fill,
                                         RGBDGMM_GLOBAL const rgbdgmm_u32* zkey,
                                         RGBDGMM_GLOBAL const rgbdgmm_u32* winner,
@@ -340,7 +342,7 @@ RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_reg_resolve(const rgbdgmm_reg_params* p,
     if (s < 0) {
         depth_out[j] = 0.0f;
         label_out[j] = (rgbdgmm_u8)0;
-        margin_out[j] = -1.0f;
+        margin_out[j] = RGBDGMM_MARGIN_NO_READING;
         return;
     }
     rgbdgmm_u32 src = winner[s];
