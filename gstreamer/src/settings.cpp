@@ -67,7 +67,8 @@ void install_properties(GObjectClass* klass, bool rgbd)
                             "scalar", plain));
     g_object_class_install_property(
         klass, PROP_MIXTURES,
-        g_param_spec_int("mixtures", "Mixtures", "Gaussians per pixel: 3 or 5", 0, G_MAXINT, 5, plain));
+        g_param_spec_int("mixtures", "Mixtures", ("Gaussians per pixel: " + rgbdgmm::any_mixture_counts_text()).c_str(), 0,
+                         G_MAXINT, 5, plain));
     g_object_class_install_property(
         klass, PROP_HISTORY,
         g_param_spec_int("history", "History",

@@ -5,6 +5,7 @@
 // process through gst_parse_launch and the bus.
 #include <doctest/doctest.h>
 
+#include <rgbdgmm/any_segmenter.hpp>
 #include <rgbdgmm/fusion_list.hpp>
 #include <rgbdgmm/io/synth.hpp>
 #include <rgbdgmm/io/writer.hpp>
@@ -450,10 +451,10 @@ TEST_CASE("gstreamer: rgbdgmmrgbd gives the tool's fused masks, default fusion o
         REQUIRE(r.status == 0);
         check_same_masks(tool_masks(sequence(), backend, "fused"), out);
     }
-    // Each rule with 3 and with 5 mixtures against the tool, on frames where
+    // Each rule with each mixture count against the tool, on frames where
     // they all differ: an element that ignored fusion= or mixtures= fails.
     std::map<std::string, fs::path> got;  // "rule/M" -> the element's masks
-    for (const int mixtures : {3, 5}) {
+    for (const int mixtures : rgbdgmm::any_mixture_counts()) {
         for (const std::string& rule : fusion_rules) {
             const std::string m = std::to_string(mixtures);
             CAPTURE(rule);

@@ -24,6 +24,8 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <utility>
+#include <vector>
 
 #include "backend_list.hpp"
 #include "fusion_list.hpp"
@@ -89,20 +91,52 @@ struct AnySegmenterSpec {
     RegistrationOrder order = RegistrationOrder::foreground;
 };
 
-/// The mixture counts the run-time choice is built for.
-inline bool is_any_mixture_count(int modes) { return modes == 3 || modes == 5; }
-inline std::string any_mixture_counts_text() { return "3 or 5"; }
+/// The mixture counts the run-time choice is built for, the one list of them:
+/// with_mixture_count instantiates each, and the tool, the OpenCV
+/// subtractors, Python and GStreamer check and name them from here.
+using AnyMixtureCounts = std::integer_sequence<int, 3, 5>;
+
+namespace detail {
+template <int... M>
+std::vector<int> int_list(std::integer_sequence<int, M...>)
+{
+    return {M...};
+}
+template <int First, int... Rest, class F>
+auto with_int_in(std::integer_sequence<int, First, Rest...>, int value, F& f, const std::string& refusal)
+    -> decltype(f(std::integral_constant<int, First>{}))
+{
+    if (value == First) return f(std::integral_constant<int, First>{});
+    if constexpr (sizeof...(Rest) > 0)
+        return with_int_in(std::integer_sequence<int, Rest...>{}, value, f, refusal);
+    else
+        throw std::invalid_argument(refusal);
+}
+}  // namespace detail
+
+inline std::vector<int> any_mixture_counts() { return detail::int_list(AnyMixtureCounts{}); }
+inline bool is_any_mixture_count(int modes)
+{
+    for (const int m : any_mixture_counts())
+        if (m == modes) return true;
+    return false;
+}
+/// "3 or 5": the counts for a message.
+inline std::string any_mixture_counts_text()
+{
+    const std::vector<int> counts = any_mixture_counts();
+    std::string s;
+    for (std::size_t i = 0; i < counts.size(); ++i)
+        s += (i == 0 ? "" : i + 1 == counts.size() ? " or " : ", ") + std::to_string(counts[i]);
+    return s;
+}
 
 /// f(std::integral_constant<int, M>{}) for M = modes; std::invalid_argument(refusal)
 /// where modes is not one of the counts.
 template <class F>
-auto with_mixture_count(int modes, F&& f, const std::string& refusal) -> decltype(f(std::integral_constant<int, 3>{}))
+decltype(auto) with_mixture_count(int modes, F&& f, const std::string& refusal)
 {
-    switch (modes) {
-    case 3: return f(std::integral_constant<int, 3>{});
-    case 5: return f(std::integral_constant<int, 5>{});
-    default: throw std::invalid_argument(refusal);
-    }
+    return detail::with_int_in(AnyMixtureCounts{}, modes, f, refusal);
 }
 
 /// The AnySegmenter of Segmenter<P, Backend>.

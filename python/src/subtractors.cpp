@@ -113,7 +113,7 @@ A refused call (TypeError, ValueError) leaves the model as it was.
         .def("setHistory", locked<S>(&S::setHistory), py::arg("history"))
         .def("getNMixtures", locked<S>(&S::getNMixtures))
         .def("setNMixtures", locked<S>(&S::setNMixtures), py::arg("nmixtures"),
-             "3 or 5 (ValueError otherwise); another count starts a new model.")
+             (rgbdgmm::any_mixture_counts_text() + " (ValueError otherwise); another count starts a new model.").c_str())
         .def("getBackgroundRatio", locked<S>(&S::getBackgroundRatio))
         .def("setBackgroundRatio", locked<S>(&S::setBackgroundRatio), py::arg("ratio"))
         .def("getVarThreshold", locked<S>(&S::getVarThreshold))
@@ -305,10 +305,12 @@ frame's, whichever thread applied it.
         },
         py::arg("fusion") = rgbdgmm::DefaultFusionRule::name, py::arg("calibration") = py::none(),
         py::arg("backend") = "scalar", py::arg("params") = py::none(), py::arg("nmixtures") = 5,
-        "fusion: a name of fusion_rules() (default the tool's); calibration: None (depth registered to "
-        "colour already), \"kinect-v1\" (the built-in Kinect v1 calibration) or a calibration YAML path "
-        "(str, bytes or os.PathLike; 'rgbdgmm calibration' writes one); backend: a name of backends(); "
-        "params: Params() (the default); nmixtures: 3 or 5.");
+        (std::string("fusion: a name of fusion_rules() (default the tool's); calibration: None (depth registered to "
+                     "colour already), \"kinect-v1\" (the built-in Kinect v1 calibration) or a calibration YAML path "
+                     "(str, bytes or os.PathLike; 'rgbdgmm calibration' writes one); backend: a name of backends(); "
+                     "params: Params() (the default); nmixtures: ") +
+         rgbdgmm::any_mixture_counts_text() + ".")
+            .c_str());
 }
 
 }  // namespace

@@ -78,9 +78,9 @@ DemoOptions parse(int argc, char** argv)
     o.height = a.integer("height", o.height, 16, 4096);
     o.frames = a.integer("frames", -1, 0, 100000);
     o.mixtures = a.integer("mixtures", 5, 1, 8);
-    const std::vector<int> counts = mixture_counts();
-    if (std::find(counts.begin(), counts.end(), o.mixtures) == counts.end())
-        throw UsageError("demo: --mixtures " + std::to_string(o.mixtures) + ": this tool is built for 3 or 5");
+    if (!rgbdgmm::is_any_mixture_count(o.mixtures))
+        throw UsageError("demo: --mixtures " + std::to_string(o.mixtures) + ": this tool is built for " +
+                         rgbdgmm::any_mixture_counts_text());
     o.mosaics = a.integer("mosaics", o.mosaics, 0, 1000);
     o.threads = a.integer("threads", 0, 0, 256);
     o.video = a.has("video");

@@ -51,8 +51,6 @@ std::string parse_backend(const std::string& s)
 bool needs_depth(Modality m) { return m != Modality::rgb; }
 bool needs_colour(Modality m) { return m != Modality::depth; }
 
-std::vector<int> mixture_counts() { return {3, 5}; }
-
 std::vector<std::string> fusion_names() { return rgbdgmm::fusion_rule_names<rgbdgmm::BuiltInFusionRules>(); }
 
 std::string default_fusion_name() { return rgbdgmm::DefaultFusionRule::name; }

@@ -37,8 +37,6 @@ bool needs_colour(Modality m);
 std::vector<std::string> built_backends();
 /// The backends whose Options have a thread count (SegmenterSpec::threads).
 std::vector<std::string> backends_taking_threads();
-/// Mixture counts the tool instantiates.
-std::vector<int> mixture_counts();
 /// Names of the fusion rules the tool offers (their policies' static `name`).
 std::vector<std::string> fusion_names();
 /// The default rule's name (rgbdgmm::DefaultFusionRule, fusion_list.hpp).

@@ -60,9 +60,9 @@ SegmentOptions parse(int argc, char** argv)
         throw UsageError(std::string("segment: ") + e.what());
     }
     o.spec.mixtures = a.integer("mixtures", 5, 1, 8);
-    const std::vector<int> counts = mixture_counts();
-    if (std::find(counts.begin(), counts.end(), o.spec.mixtures) == counts.end())
-        throw UsageError("segment: --mixtures " + std::to_string(o.spec.mixtures) + ": this tool is built for 3 or 5");
+    if (!rgbdgmm::is_any_mixture_count(o.spec.mixtures))
+        throw UsageError("segment: --mixtures " + std::to_string(o.spec.mixtures) + ": this tool is built for " +
+                         rgbdgmm::any_mixture_counts_text());
     o.spec.fusion = a.str("fusion", default_fusion_name());
     o.fusion_given = a.has("fusion");
     const std::vector<std::string> rules = fusion_names();
