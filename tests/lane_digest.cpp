@@ -10,19 +10,16 @@
 #include <string>
 
 #include "cross_check.hpp"
+#include "rgbdgmm/state.hpp"
 
 namespace {
 
 using namespace xcheck;
 
-/// 64-bit FNV-1a over byte ranges.
+/// The state file's FNV-1a (state.hpp) over byte ranges.
 struct Digest {
-    std::uint64_t h = 14695981039346656037ull;
-    void add(const void* p, std::size_t n)
-    {
-        const auto* b = static_cast<const unsigned char*>(p);
-        for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
-    }
+    std::uint64_t h = rgbdgmm::detail::fnv1a_start;
+    void add(const void* p, std::size_t n) { h = rgbdgmm::detail::fnv1a(h, p, n); }
     template <class T>
     void add(const std::vector<T>& v)
     {

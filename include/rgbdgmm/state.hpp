@@ -284,7 +284,9 @@ inline bool host_is_little_endian()
     return b == 1;
 }
 
-/// FNV-1a, 64 bits (Fowler, Noll, Vo): h = (h ^ byte) * prime, per byte.
+/// FNV-1a, 64 bits (Fowler, Noll, Vo): h = (h ^ byte) * prime, per byte. The
+/// project's one hash: the state file's checksum, the OpenCL program cache
+/// key and the tests' digests of whole runs.
 constexpr std::uint64_t fnv1a_start = 14695981039346656037ull;
 inline std::uint64_t fnv1a(std::uint64_t h, const void* data, std::size_t n)
 {

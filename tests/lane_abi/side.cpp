@@ -10,6 +10,7 @@
 
 #include "cross_check.hpp"
 #include "rgbdgmm/backends/threaded.hpp"
+#include "rgbdgmm/state.hpp"
 #include "rgbdgmm/stream_batch.hpp"
 
 #ifndef RGBDGMM_LANE_ABI_SIDE
@@ -20,14 +21,13 @@ namespace {
 
 using namespace xcheck;
 
-/// 64-bit FNV-1a over the planes of a state and a result.
+/// The state file's FNV-1a (state.hpp) over the planes of a state and a result.
 struct Digest {
-    std::uint64_t h = 14695981039346656037ull;
+    std::uint64_t h = rgbdgmm::detail::fnv1a_start;
     template <class T>
     void add(const std::vector<T>& v)
     {
-        const auto* b = reinterpret_cast<const unsigned char*>(v.data());
-        for (std::size_t i = 0; i < v.size() * sizeof(T); ++i) h = (h ^ b[i]) * 1099511628211ull;
+        h = rgbdgmm::detail::fnv1a(h, v.data(), v.size() * sizeof(T));
     }
     void add(const State& s, const Result& r)
     {

@@ -17,24 +17,10 @@
 #include "rgbdgmm/backends/opencl/device.hpp"
 #include "rgbdgmm/backends/opencl/error.hpp"
 #include "rgbdgmm/backends/opencl/handle.hpp"
+#include "rgbdgmm/state.hpp"
 
 namespace rgbdgmm {
 namespace opencl {
-namespace detail {
-
-/// 64-bit FNV-1a, the source part of the program cache key.
-inline std::uint64_t fnv1a(const std::string& s)
-{
-    std::uint64_t h = 14695981039346656037ull;
-    for (unsigned char c : s) {
-        h ^= c;
-        h *= 1099511628211ull;
-    }
-    return h;
-}
-
-}  // namespace detail
-
 /// A context on one device and the programs built in it. One per device per
 /// process (context_for), shared by every engine on that device.
 class Context {
@@ -55,8 +41,9 @@ public:
     /// The returned handle is owned by the context (valid while it lives).
     cl_program program(const std::string& source, const std::string& options)
     {
-        const std::string key = std::to_string(detail::fnv1a(source)) + "|" + std::to_string(source.size()) + "|" +
-                                options + "|" + info_.name + "|" + info_.driver;
+        const std::uint64_t hash = rgbdgmm::detail::fnv1a(rgbdgmm::detail::fnv1a_start, source.data(), source.size());
+        const std::string key = std::to_string(hash) + "|" + std::to_string(source.size()) + "|" + options + "|" +
+                                info_.name + "|" + info_.driver;
         std::lock_guard<std::mutex> lock(mutex_);
         auto it = programs_.find(key);
         if (it != programs_.end()) return it->second.get();
