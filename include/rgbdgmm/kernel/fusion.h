@@ -17,7 +17,7 @@ typedef struct rgbdgmm_fusion_input {
     int depth_valid;     /* 0 where depth has no reading at this pixel */
     int colour_shadow;   /* 1 where the colour mask says shadow */
     float colour_margin; /* colour mixture's margin (mixture.h); < 1 roughly means background */
-    float colour_chroma; /* the part of colour_margin no change of brightness explains (mixture.h) */
+    float colour_chroma; /* what no change of brightness explains, in noise variances: chi-square, 2 d.o.f. (mixture.h) */
     float colour_hue;    /* squared tangent of the angle between the pixel's and the background's colour */
     float depth_margin;  /* depth mixture's margin; meaningless where depth_valid == 0 */
     float depth_mm;      /* the depth reading in millimetres; 0 where none */
