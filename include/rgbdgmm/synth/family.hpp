@@ -113,7 +113,7 @@ inline Vec3 random_colour_near(Draws& r, Vec3 near, double lo, double hi)
 
 /// The colour camera: noise of 1-4 grey levels at mid-grey, added in linear
 /// light or in grey levels, with or without auto-exposure.
-inline void random_sensor_noise(SceneDescription& d, Draws& r)
+inline void random_colour_camera(SceneDescription& d, Draws& r)
 {
     d.colour_noise = r.uniform(1.0, 4.0) / colour_noise_at_mid_grey();
     d.colour_noise_in_levels = r.chance(0.5);
@@ -248,7 +248,7 @@ inline SceneDescription make_family_scene(const std::string& category, std::uint
     const double back = panel ? r.uniform(2.65, 4.3) : r.uniform(2.8, 4.4);
     const RoomMaterials m = base_room(d, back, !bare);
     if (varied) {
-        random_sensor_noise(d, r);
+        random_colour_camera(d, r);
         random_surfaces(d, r);
     }
     if (dims) d.default_frames = 230;
