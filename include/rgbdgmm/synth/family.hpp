@@ -93,7 +93,10 @@ inline double seen_hue_angle(Vec3 a, Vec3 b)
 inline Vec3 random_colour(Draws& r, Vec3 avoid, double min_angle)
 {
     for (;;) {
-        const Vec3 c(r.uniform(0.04, 0.65), r.uniform(0.04, 0.65), r.uniform(0.04, 0.65));
+        // One draw per statement: argument order is unspecified, and
+        // compilers differ (these are drawn z, y, x, as GCC evaluates).
+        const double z = r.uniform(0.04, 0.65), y = r.uniform(0.04, 0.65), x = r.uniform(0.04, 0.65);
+        const Vec3 c(x, y, z);
         if (seen_hue_angle(c, avoid) >= min_angle) return c;
     }
 }
@@ -104,7 +107,8 @@ inline Vec3 random_colour_near(Draws& r, Vec3 near, double lo, double hi)
 {
     for (;;) {
         const double k = r.uniform(0.8, 1.2);
-        Vec3 c(near.x * r.uniform(0.75, 1.25), near.y * r.uniform(0.75, 1.25), near.z * r.uniform(0.75, 1.25));
+        const double kz = r.uniform(0.75, 1.25), ky = r.uniform(0.75, 1.25), kx = r.uniform(0.75, 1.25);
+        Vec3 c(near.x * kx, near.y * ky, near.z * kz);
         c = c * k;
         const double angle = seen_hue_angle(c, near);
         if (angle >= lo && angle < hi) return c;
@@ -166,8 +170,9 @@ inline void random_crossing(SceneDescription& d, const RoomMaterials& m, Draws& 
 {
     const bool rightwards = r.chance(0.5);
     const double x_far = 2.8, x_near = -2.6;
-    add_crossing(d, m, shirt, z, rightwards ? x_near : x_far, rightwards ? x_far : x_near, r.integer(f_min, f_max),
-                 r.uniform(0.025, 0.05));
+    const double speed = r.uniform(0.025, 0.05);  // drawn before the start, as GCC evaluated them
+    const int start = r.integer(f_min, f_max);
+    add_crossing(d, m, shirt, z, rightwards ? x_near : x_far, rightwards ? x_far : x_near, start, speed);
 }
 
 /// One random light event between frames f_min and f_max: both ceiling lights
@@ -257,11 +262,16 @@ inline SceneDescription make_family_scene(const std::string& category, std::uint
     if (category == "ordinary") {
         d.summary = "walkers in random clothes";
         const int n = r.integer(1, 3);
-        for (int i = 0; i < n; ++i)
-            random_crossing(d, m, r, random_shirt(d, r, wall), r.uniform(1.3, back - 0.6), 60, 60 + 20 * i);
+        for (int i = 0; i < n; ++i) {
+            const double z = r.uniform(1.3, back - 0.6);  // drawn before the shirt (one draw per statement)
+            random_crossing(d, m, r, random_shirt(d, r, wall), z, 60, 60 + 20 * i);
+        }
     } else if (category == "illumination") {
         d.summary = "a walker while the lights change";
-        random_crossing(d, m, r, random_shirt(d, r, wall), r.uniform(1.5, back - 0.6), 60, 80);
+        {
+            const double z = r.uniform(1.5, back - 0.6);  // drawn before the shirt (one draw per statement)
+            random_crossing(d, m, r, random_shirt(d, r, wall), z, 60, 80);
+        }
         const int events = r.integer(1, 2);
         for (int i = 0; i < events; ++i) random_light_event(d, r, 70, 150);
     } else if (category == "colour_camouflage") {
@@ -277,15 +287,20 @@ inline SceneDescription make_family_scene(const std::string& category, std::uint
         d.walkers.push_back(w);
     } else if (category == "near_wall") {
         d.summary = "a walker brushing the back wall (depth still sees it)";
-        random_crossing(d, m, r, random_shirt(d, r, wall), back - r.uniform(0.2, 0.35), 60, 75);
+        {
+            const double z = back - r.uniform(0.2, 0.35);  // drawn before the shirt (one draw per statement)
+            random_crossing(d, m, r, random_shirt(d, r, wall), z, 60, 75);
+        }
     } else if (category == "dimming" || category == "tinted_dimming") {
         const bool tinted = category == "tinted_dimming";
         d.summary = tinted ? "walkers while cool ceiling lights dim twice and a warm lamp comes on"
                            : "walkers while the ceiling lights dim twice";
         if (tinted) d.lights[0].colour = d.lights[1].colour = Vec3(1.40, 1.55, 1.75);
         const int n = r.integer(1, 2);
-        for (int i = 0; i < n; ++i)
-            random_crossing(d, m, r, random_shirt(d, r, wall), r.uniform(1.4, back - 0.6), 60, 70 + 40 * i);
+        for (int i = 0; i < n; ++i) {
+            const double z = r.uniform(1.4, back - 0.6);  // drawn before the shirt (one draw per statement)
+            random_crossing(d, m, r, random_shirt(d, r, wall), z, 60, 70 + 40 * i);
+        }
         random_dimming(d, r, {0, 1}, tinted);
     } else if (panel) {
         const bool camouflaged = category == "double_camouflage";
@@ -299,7 +314,9 @@ inline SceneDescription make_family_scene(const std::string& category, std::uint
             static const Pattern patterns[] = {Pattern::plain, Pattern::stripes, Pattern::checker, Pattern::plaster};
             const Vec3 base = random_colour(r, wall, 0.14);
             const Vec3 alt = r.chance(0.5) ? base * r.uniform(0.6, 0.9) : random_colour(r, wall, 0.14);
-            material = d.add_material(mat(patterns[r.integer(0, 3)], base, alt, r.uniform(4.0, 20.0), 0.0, 200 + seed));
+            const double scale = r.uniform(4.0, 20.0);
+            const int pattern = r.integer(0, 3);
+            material = d.add_material(mat(patterns[pattern], base, alt, scale, 0.0, 200 + seed));
         }
         add_wall_panel(d, back, random_wall_panel(r, back, family_sigma_coefficient, material));
         if (category == "panel_light_switch") {
@@ -318,13 +335,16 @@ inline SceneDescription make_family_scene(const std::string& category, std::uint
         d.lights[1].colour = d.lights[1].colour * 0.25;
         Light spot;
         const bool left = r.chance(0.5);
-        spot.position = Vec3(left ? -1.9 : 2.1, r.uniform(1.2, 2.0), r.uniform(0.4, 1.5));
+        const double spot_z = r.uniform(0.4, 1.5), spot_y = r.uniform(1.2, 2.0);
+        spot.position = Vec3(left ? -1.9 : 2.1, spot_y, spot_z);
         spot.colour = Vec3(4.0, 3.9, 3.7) * r.uniform(0.7, 1.2);
         d.lights.push_back(spot);
         d.ambient = d.ambient * 0.5;
         const int n = r.integer(1, 2);
-        for (int i = 0; i < n; ++i)
-            random_crossing(d, m, r, random_shirt(d, r, wall), r.uniform(1.8, back - 0.6), 60, 60 + 40 * i);
+        for (int i = 0; i < n; ++i) {
+            const double z = r.uniform(1.8, back - 0.6);  // drawn before the shirt (one draw per statement)
+            random_crossing(d, m, r, random_shirt(d, r, wall), z, 60, 60 + 40 * i);
+        }
         if (dims) random_dimming(d, r, {3}, false);
     }
     return d;
