@@ -122,3 +122,47 @@ TEST_CASE("what is not offered is refused by name")
     one_stream.calibration = kinect_v1_calibration();
     refused(one_stream, "a calibration registers depth into colour; this modality has only one stream");
 }
+
+namespace {
+
+/// A polymorphic class template, as AnySegmenterOf and the GStreamer
+/// plugin's Batch are: its virtual members exist only where a vtable use
+/// instantiates them.
+struct Chosen {
+    virtual ~Chosen() = default;
+    virtual std::string what() const = 0;
+};
+template <class Backend, int Modes, class Rule>
+struct ChosenOf final : Chosen {
+    std::string what() const override
+    {
+        return std::string(Backend::name) + " " + std::to_string(Modes) + " " + Rule::name;
+    }
+};
+
+/// The three dispatchers nested, the outer lambdas' return types deduced: the
+/// shape whose innermost class lost its virtual members to clang 14 (an
+/// undefined symbol, so this file failed to link) while the dispatchers took
+/// their return type from a trailing decltype(f(...)).
+std::unique_ptr<Chosen> choose(const std::string& backend, int modes, const std::string& rule)
+{
+    return with_backend<Backends>(backend, [&](auto b) {
+        return with_mixture_count(modes, [&](auto m) {
+            return with_fusion_rule<Rules>(rule, [&](auto r) -> std::unique_ptr<Chosen> {
+                return std::make_unique<ChosenOf<typename decltype(b)::type, decltype(m)::value, typename decltype(r)::type>>();
+            });
+        }, "no such count");
+    });
+}
+
+}  // namespace
+
+TEST_CASE("the dispatchers make class templates with virtual members from lambdas of deduced type")
+{
+    // The first of each list is the case clang dropped; the others as well.
+    CHECK(choose(ScalarBackend::name, 3, Hysteresis<3>::name)->what() ==
+          std::string(ScalarBackend::name) + " 3 " + Hysteresis<3>::name);
+    CHECK(choose(ThreadedBackend::name, 5, ChromaFusion::name)->what() ==
+          std::string(ThreadedBackend::name) + " 5 " + ChromaFusion::name);
+    CHECK_THROWS_WITH_AS(choose(ScalarBackend::name, 4, ChromaFusion::name), "no such count", std::invalid_argument);
+}

@@ -104,11 +104,12 @@ std::vector<int> int_list(std::integer_sequence<int, M...>)
 }
 template <int First, int... Rest, class F>
 auto with_int_in(std::integer_sequence<int, First, Rest...>, int value, F& f, const std::string& refusal)
-    -> decltype(f(std::integral_constant<int, First>{}))
 {
+    // The return type comes from this call, not a trailing decltype (see with_named_as_first).
     if (value == First) return f(std::integral_constant<int, First>{});
+    using R = std::decay_t<decltype(f(std::integral_constant<int, First>{}))>;
     if constexpr (sizeof...(Rest) > 0)
-        return with_int_in(std::integer_sequence<int, Rest...>{}, value, f, refusal);
+        return static_cast<R>(with_int_in(std::integer_sequence<int, Rest...>{}, value, f, refusal));
     else
         throw std::invalid_argument(refusal);
 }

@@ -86,13 +86,12 @@ using first_backend = decltype(detail::first_type(List{}));
 /// backend's f must return the same type); throws std::invalid_argument
 /// naming the backends of List where none is called so.
 template <class List, class F>
-auto with_backend(const std::string& name, F&& f) -> decltype(f(backend_tag<first_backend<List>>{}))
+auto with_backend(const std::string& name, F&& f)
 {
-    using R = decltype(f(backend_tag<first_backend<List>>{}));
-    return detail::with_named<R>(name, f,
-                                 "rgbdgmm: no backend named '" + name + "'; the backends built are " +
-                                     backend_names_text<List>(),
-                                 List{});
+    return detail::with_named_as_first(name, f,
+                                       "rgbdgmm: no backend named '" + name + "'; the backends built are " +
+                                           backend_names_text<List>(),
+                                       List{});
 }
 
 }  // namespace rgbdgmm

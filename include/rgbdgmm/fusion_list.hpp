@@ -48,13 +48,11 @@ std::vector<std::string> fusion_rule_names()
 /// naming the rules of List where none is called so.
 template <class List, class F>
 auto with_fusion_rule(const std::string& name, F&& f)
-    -> decltype(f(fusion_rule_tag<decltype(detail::first_type(List{}))>{}))
 {
-    using R = decltype(f(fusion_rule_tag<decltype(detail::first_type(List{}))>{}));
-    return detail::with_named<R>(name, f,
-                                 "rgbdgmm: no fusion rule named '" + name + "'; the rules offered are " +
-                                     detail::names_text(fusion_rule_names<List>(), ", "),
-                                 List{});
+    return detail::with_named_as_first(name, f,
+                                       "rgbdgmm: no fusion rule named '" + name + "'; the rules offered are " +
+                                           detail::names_text(fusion_rule_names<List>(), ", "),
+                                       List{});
 }
 
 }  // namespace rgbdgmm

@@ -50,5 +50,19 @@ R with_named(const std::string& name, F& f, const std::string& refusal, List<T, 
     return with_named<R>(name, f, refusal, List<Rest...>{});
 }
 
+/// with_named<R> where R is what f returns for the list's first type. R is
+/// deduced from the call in this body, never from a trailing
+/// decltype(f(...)): clang 14 instantiates a generic lambda whose return type
+/// is deduced inside such a decltype without marking the vtables of the class
+/// templates it constructs, so their virtual members were left undefined at
+/// link time (tests/test_any_segmenter.cpp links such a lambda).
+template <class F, template <class...> class List, class T, class... Rest>
+auto with_named_as_first(const std::string& name, F& f, const std::string& refusal, List<T, Rest...>)
+{
+    if (name == T::name) return f(type_tag<T>{});
+    using R = decltype(f(type_tag<T>{}));
+    return with_named<R>(name, f, refusal, List<Rest...>{});
+}
+
 }  // namespace detail
 }  // namespace rgbdgmm
