@@ -57,7 +57,7 @@ if(OpenCL_FOUND)
     set(RGBDGMM_GENERATED_INCLUDE ${CMAKE_CURRENT_BINARY_DIR}/generated/include)
     rgbdgmm_embed_kernel(OUTPUT ${RGBDGMM_GENERATED_INCLUDE}/rgbdgmm/backends/opencl_program.hpp NAME program
         SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/backends/opencl/kernels/rgbdgmm.cl
-        INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/include)
+        INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/backends/opencl/include)
     rgbdgmm_backend(opencl TAG OpenCLBackend LINK rgbdgmm_core OpenCL::OpenCL)
     target_include_directories(rgbdgmm_opencl INTERFACE $<BUILD_INTERFACE:${RGBDGMM_GENERATED_INCLUDE}>)
 endif()

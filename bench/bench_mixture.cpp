@@ -29,8 +29,8 @@ using bench::Depth;
 template <class P>
 void one_frame(State& s, const FrameInputs& in, const FrameParams& fp, Result& out)
 {
-    if constexpr (P::has_colour) scalar::colour_rows<P>(s, in, fp, out, 0, H);
-    if constexpr (P::depth_mixture) scalar::depth_rows<P>(s, in, fp, out, 0, H);
+    if constexpr (P::has_colour) host::colour_rows<P>(s, in, fp, out, 0, H);
+    if constexpr (P::depth_mixture) host::depth_rows<P>(s, in, fp, out, 0, H);
 }
 
 template <class P>

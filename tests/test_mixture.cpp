@@ -33,25 +33,25 @@ struct Pixel {
         s.variance = variance;
         s.mean = mean;
         s.modes_used[0] = modes;
-        rgbdgmm::scalar::LaneBatch b{};
-        for (int c = 0; c < C; ++c) rgbdgmm::scalar::set_lane(b.x[c], 0, x[c]);
-        rgbdgmm::scalar::set_lane(b.update, 0, -1);
+        rgbdgmm_lane_batch b{};
+        for (int c = 0; c < C; ++c) b.x[c][0] = x[c];
+        b.learn[0] = -1;
         if (M == 3 && C == 1)
-            rgbdgmm::scalar::update_lanes<3, 1>(s, 0, 1, p, b);
+            rgbdgmm::host::update_batch<3, 1>(s, 0, 1, p, b);
         else if (M == 5 && C == 1)
-            rgbdgmm::scalar::update_lanes<5, 1>(s, 0, 1, p, b);
+            rgbdgmm::host::update_batch<5, 1>(s, 0, 1, p, b);
         else if (M == 5 && C == 3)
-            rgbdgmm::scalar::update_lanes<5, 3>(s, 0, 1, p, b);
+            rgbdgmm::host::update_batch<5, 3>(s, 0, 1, p, b);
         else
             FAIL("no instantiation for M = " << M << ", C = " << C);
         weight = s.weight;
         variance = s.variance;
         mean = s.mean;
         modes = s.modes_used[0];
-        *margin = rgbdgmm::scalar::lane(b.margin, 0);
-        chroma = rgbdgmm::scalar::lane(b.chroma, 0);
-        hue = rgbdgmm::scalar::lane(b.hue, 0);
-        return rgbdgmm::scalar::lane(b.label, 0);
+        *margin = b.margin[0];
+        chroma = b.chroma[0];
+        hue = b.hue[0];
+        return b.label[0];
     }
 };
 

@@ -94,9 +94,11 @@ Out run_kernels(const Registration& r, const Frame& f, const std::vector<int>& d
     const rgbdgmm_reg_params p = r.params();
     const std::size_t nd = r.depth_pixels(), nc = r.colour_pixels();
     std::vector<rgbdgmm_u32> target(nd), zbits(nd), zkey(nc, RGBDGMM_REG_NONE), winner(nc, RGBDGMM_REG_NONE);
-    for (int i : depth_order)
-        rgbdgmm_reg_scatter(&p, i, r.dir_x().data(), r.dir_y().data(), r.dir_z().data(), f.depth.data(),
-                            target.data(), zbits.data(), zkey.data());
+    for (int i : depth_order) {
+        rgbdgmm_reg_sample(&p, i, r.dir_x().data(), r.dir_y().data(), r.dir_z().data(), f.depth.data(), target.data(),
+                           zbits.data());
+        rgbdgmm_reg_lower(i, target.data(), zbits.data(), zkey.data());
+    }
     for (int i : depth_order) rgbdgmm_reg_claim(i, target.data(), zbits.data(), zkey.data(), winner.data());
     Out o(nc);
     for (int j : colour_order)

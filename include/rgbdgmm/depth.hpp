@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <vector>
 
 #include "frame.hpp"
 #include "layout.hpp"
@@ -34,5 +35,25 @@ void depth_to_mm(const ImageView& depth, float* out)
 {
     depth_rows_to_mm<DepthLayout>(depth, 0, depth.height, out);
 }
+
+/// Depth registered into the colour grid as float millimetres (0 = no
+/// reading), and the same in DepthLayout (its from_mm: whole millimetres for
+/// Depth16), as the mixtures take it: the one host conversion back.
+template <class DepthLayout>
+struct RegisteredDepth {
+    std::vector<float> mm;
+    std::vector<layout_element_t<DepthLayout>> depth;
+    void resize(std::size_t n)
+    {
+        mm.resize(n);
+        depth.resize(n);
+    }
+    /// Elements [j0, j1) of mm into depth.
+    void convert(int j0, int j1)
+    {
+        for (int j = j0; j < j1; ++j) depth[static_cast<std::size_t>(j)] = DepthLayout::from_mm(mm[static_cast<std::size_t>(j)]);
+    }
+    ImageView view(int width, int height) const { return ImageView::of<DepthLayout>(depth.data(), width, height); }
+};
 
 }  // namespace rgbdgmm

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "kernel/planes.h"
 #include "layout.hpp"
 #include "pixel_format.hpp"
 
@@ -122,22 +123,92 @@ inline void write_binary_mask(const std::uint8_t* mask, int width, int height, s
 /// hold the depth evidence in the colour grid, which is what fusion reads;
 /// otherwise the registered_* planes are empty and depth_mask is already in
 /// the colour grid. depth_mask_in_colour_frame() gives the right one.
+/// The stage that writes a Result plane, which says whether a policy has
+/// it and on which grid (has_plane).
+enum class PlaneSource {
+    colour,        ///< the colour mixture: colour grid
+    depth,         ///< the depth mixture: depth grid (the colour grid unless the foreground is registered)
+    fusion,        ///< the fused output: colour grid (the depth grid of a depth-only policy, the same)
+    registration,  ///< registering the depth foreground: colour grid
+};
+
+/// The plane groups of kernel/planes.h with their sources: M(group, source).
+#define RGBDGMM_PLANE_GROUPS(M)                                                                   \
+    M(RGBDGMM_COLOUR_PLANES, colour) M(RGBDGMM_DEPTH_PLANES, depth) M(RGBDGMM_FUSION_PLANES, fusion) \
+    M(RGBDGMM_REGISTRATION_PLANES, registration)
+#define RGBDGMM_PLANE_TYPE(t) t
+
+/// Each plane's index in the table, its source and its element size.
+namespace plane {
+#define RGBDGMM_PLANE_INDEX(type, name) name,
+#define RGBDGMM_GROUP_INDICES(group, source) group(RGBDGMM_PLANE_INDEX, RGBDGMM_PLANE_TYPE)
+enum Index : int { RGBDGMM_PLANE_GROUPS(RGBDGMM_GROUP_INDICES) count };
+#undef RGBDGMM_GROUP_INDICES
+#undef RGBDGMM_PLANE_INDEX
+
+#define RGBDGMM_PLANE_ONE(type, name) +1
+#define RGBDGMM_GROUP_SOURCES(group, source) \
+    for (int n = 0 group(RGBDGMM_PLANE_ONE, RGBDGMM_PLANE_TYPE); n > 0; --n) s.of[k++] = PlaneSource::source;
+struct Sources {
+    PlaneSource of[count] = {};
+};
+inline constexpr Sources sources = [] {
+    Sources s;
+    int k = 0;
+    RGBDGMM_PLANE_GROUPS(RGBDGMM_GROUP_SOURCES)
+    return s;
+}();
+#undef RGBDGMM_GROUP_SOURCES
+#undef RGBDGMM_PLANE_ONE
+/// The stage that writes plane k.
+constexpr PlaneSource source(int k) { return sources.of[k]; }
+
+#define RGBDGMM_PLANE_BYTES(type, name) sizeof(type),
+#define RGBDGMM_GROUP_BYTES(group, source) group(RGBDGMM_PLANE_BYTES, RGBDGMM_PLANE_TYPE)
+inline constexpr std::size_t element_bytes[count] = {RGBDGMM_PLANE_GROUPS(RGBDGMM_GROUP_BYTES)};
+#undef RGBDGMM_GROUP_BYTES
+#undef RGBDGMM_PLANE_BYTES
+/// Masks are bytes; margins, colour evidence and depth are floats.
+constexpr bool is_mask(int k) { return element_bytes[k] == 1; }
+}  // namespace plane
+
 struct Result {
-    Plane<std::uint8_t> colour_mask;
-    Plane<std::uint8_t> depth_mask;  ///< 0 also where depth has no reading (see depth_margin)
-    Plane<std::uint8_t> fused_mask;
-    Plane<float> colour_margin;      ///< kernel/mixture.h: distance to the background in units of its threshold
-    Plane<float> colour_chroma;      ///< what no change of brightness explains, in noise variances (rgbdgmm_colour_evidence)
-    Plane<float> colour_hue;         ///< squared tangent of the angle between the pixel's and the background's colour
-    Plane<float> depth_margin;       ///< same for depth; RGBDGMM_MARGIN_NO_READING (-1) where no reading
-    Plane<std::uint8_t> registered_depth_mask;  ///< colour grid; 0 where no depth sample landed
-    Plane<float> registered_depth_margin;       ///< colour grid; -1 where no depth sample landed
-    Plane<float> registered_depth_mm;           ///< colour grid; the sample's depth in the colour camera, 0 = none
+#define RGBDGMM_PLANE_MEMBER(type, name) Plane<type> name;
+#define RGBDGMM_GROUP_MEMBERS(group, source) group(RGBDGMM_PLANE_MEMBER, RGBDGMM_PLANE_TYPE)
+    RGBDGMM_PLANE_GROUPS(RGBDGMM_GROUP_MEMBERS)  // kernel/planes.h says what each is
+#undef RGBDGMM_GROUP_MEMBERS
+#undef RGBDGMM_PLANE_MEMBER
 
     const Plane<std::uint8_t>& depth_mask_in_colour_frame() const
     {
         return registered_depth_mask.empty() ? depth_mask : registered_depth_mask;
     }
 };
+
+/// Calls f(index, source, plane) for every plane of r (a Result, const or
+/// not), in the table's order.
+template <class R, class F>
+void for_each_plane(R& r, F&& f)
+{
+#define RGBDGMM_PLANE_VISIT(type, name) f(plane::name, plane::source(plane::name), r.name);
+#define RGBDGMM_GROUP_VISIT(group, source) group(RGBDGMM_PLANE_VISIT, RGBDGMM_PLANE_TYPE)
+    RGBDGMM_PLANE_GROUPS(RGBDGMM_GROUP_VISIT)
+#undef RGBDGMM_GROUP_VISIT
+#undef RGBDGMM_PLANE_VISIT
+}
+
+/// Whether policy P's results have the planes of `source`; `registering`:
+/// the depth foreground is registered into the colour grid.
+template <class P>
+constexpr bool has_plane(PlaneSource source, bool registering)
+{
+    switch (source) {
+    case PlaneSource::colour: return P::has_colour;
+    case PlaneSource::depth: return P::depth_mixture;
+    case PlaneSource::fusion: return true;
+    case PlaneSource::registration: return registering && P::depth_mixture;
+    }
+    return false;
+}
 
 }  // namespace rgbdgmm

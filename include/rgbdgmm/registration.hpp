@@ -158,7 +158,7 @@ public:
     /// a caller that converts its frame row by row before project_rows.
     float* depth_mm() { return depth_mm_.data(); }
 
-    /// Pass 1's per-sample half on depth rows [y0, y1): rgbdgmm_reg_project
+    /// Pass 1's per-sample half on depth rows [y0, y1): rgbdgmm_reg_sample
     /// for each pixel of depth_mm (the whole depth-grid plane; only these rows
     /// are read) into target (RGBDGMM_REG_NONE where it lands nowhere) and
     /// zbits, and for each row the range of colour indices its samples reach.
@@ -198,9 +198,6 @@ private:
     /// different threads do not contend for one line either.
     static constexpr std::size_t spare_stride = RGBDGMM_REG_SPARE_STRIDE;
     std::size_t spare_slot(int y0) const { return row_spare_ + spare_stride * static_cast<std::size_t>(y0); }
-    static void project_range(const rgbdgmm_reg_params& params, int i0, int i1, const float* __restrict dx,
-                              const float* __restrict dy, const float* __restrict dz, const float* __restrict mm,
-                              rgbdgmm_u32* __restrict tg, rgbdgmm_u32* __restrict zb);
 
     std::vector<float> depth_mm_;                   // depth grid
     std::vector<rgbdgmm_u32> target_, zbits_;       // depth grid
@@ -445,37 +442,13 @@ inline void RegistrationPasses::check_rows(const Registration& reg, int y0, int 
                                     ": the planes are not sized for this registration; call prepare(reg) first");
 }
 
-// Blocks of a fixed count, no branches and unaliased pointers let g++/clang
-// vectorise it even at -O2 (vector and scalar IEEE arithmetic round alike).
-inline void RegistrationPasses::project_range(const rgbdgmm_reg_params& params, int i0, int i1,
-                                              const float* __restrict dx, const float* __restrict dy,
-                                              const float* __restrict dz, const float* __restrict mm,
-                                              rgbdgmm_u32* __restrict tg, rgbdgmm_u32* __restrict zb)
-{
-    const rgbdgmm_reg_params p = params;
-    constexpr int block = RGBDGMM_REG_SAMPLES;
-    int i = i0;
-    for (; i + block <= i1; i += block)
-        for (int k = 0; k < block; ++k) {
-            float zc;
-            const int j = rgbdgmm_reg_project(&p, dx[i + k], dy[i + k], dz[i + k], mm[i + k], &zc);
-            tg[i + k] = static_cast<rgbdgmm_u32>(j);  // -1 -> RGBDGMM_REG_NONE
-            zb[i + k] = rgbdgmm_reg_float_bits(zc);
-        }
-    for (; i < i1; ++i) {
-        float zc;
-        const int j = rgbdgmm_reg_project(&p, dx[i], dy[i], dz[i], mm[i], &zc);
-        tg[i] = static_cast<rgbdgmm_u32>(j);
-        zb[i] = rgbdgmm_reg_float_bits(zc);
-    }
-}
-
 inline void RegistrationPasses::project_rows(const Registration& reg, const float* depth_mm, int y0, int y1)
 {
     check_rows(reg, y0, y1, false, "project_rows");
     const int w = reg.depth_width();
-    project_range(reg.params(), y0 * w, y1 * w, reg.dir_x().data(), reg.dir_y().data(), reg.dir_z().data(), depth_mm,
-                  target_.data(), zbits_.data());
+    const rgbdgmm_reg_params p = reg.params();
+    rgbdgmm_reg_sample_range(&p, y0 * w, y1 * w, reg.dir_x().data(), reg.dir_y().data(), reg.dir_z().data(), depth_mm,
+                             target_.data(), zbits_.data());
     for (int y = y0; y < y1; ++y)
         rgbdgmm_reg_row_range(target_.data() + static_cast<std::ptrdiff_t>(y) * w, w,
                               &row_first_[static_cast<std::size_t>(y)], &row_end_[static_cast<std::size_t>(y)]);
@@ -484,20 +457,15 @@ inline void RegistrationPasses::project_rows(const Registration& reg, const floa
 inline void RegistrationPasses::nearest_rows(const Registration& reg, int y0, int y1, bool with_winner)
 {
     check_rows(reg, y0, y1, true, "nearest_rows");
-    const rgbdgmm_u32 cw = static_cast<rgbdgmm_u32>(reg.colour_width());
-    const rgbdgmm_u32 lo = cw * static_cast<rgbdgmm_u32>(y0);
-    const rgbdgmm_u32 span = cw * static_cast<rgbdgmm_u32>(y1 - y0);
-    std::fill(zkey_.begin() + lo, zkey_.begin() + (lo + span), RGBDGMM_REG_NONE);
-    if (span == 0) return;  // an empty band owns no spare slot
-    // with_winner is a constant in each call, once the function is inlined.
-    const int dw = reg.depth_width(), dh = reg.depth_height();
+    const rgbdgmm_reg_params p = reg.params();
     const rgbdgmm_u32 spare = static_cast<rgbdgmm_u32>(spare_slot(y0));
+    // with_winner is a constant in each call, once the function is inlined.
     if (with_winner)
-        rgbdgmm_reg_nearest_band(dw, dh, row_first_.data(), row_end_.data(), target_.data(), zbits_.data(), zkey_.data(),
-                                 winner_.data(), lo, span, spare, 1);
+        rgbdgmm_reg_nearest_rows(&p, y0, y1, spare, row_first_.data(), row_end_.data(), target_.data(), zbits_.data(),
+                                 zkey_.data(), winner_.data(), 1);
     else
-        rgbdgmm_reg_nearest_band(dw, dh, row_first_.data(), row_end_.data(), target_.data(), zbits_.data(), zkey_.data(),
-                                 winner_.data(), lo, span, spare, 0);
+        rgbdgmm_reg_nearest_rows(&p, y0, y1, spare, row_first_.data(), row_end_.data(), target_.data(), zbits_.data(),
+                                 zkey_.data(), winner_.data(), 0);
 }
 
 // Pixels with a sample take it without branches (winner always holds a valid
@@ -516,14 +484,8 @@ inline void RegistrationPasses::resolve_rows(const Registration& reg, const std:
     int* empty = empty_.data() + static_cast<std::ptrdiff_t>(y0) * w;
     int n_empty = 0;
     for (int j = y0 * w; j < y1 * w; ++j) {
-        const rgbdgmm_u32 k = zk[j];
-        const rgbdgmm_u32 src = wn[j];
-        const bool has = k != RGBDGMM_REG_NONE;
-        const std::uint8_t lab = label[src];
-        const float mar = margin[src];
-        out_depth_mm[j] = has ? rgbdgmm_reg_bits_float(k) : 0.0f;
-        out_label[j] = has ? lab : std::uint8_t(0);
-        out_margin[j] = has ? mar : RGBDGMM_MARGIN_NO_READING;
+        const int has = zk[j] != RGBDGMM_REG_NONE;
+        rgbdgmm_reg_store(j, has, zk[j], wn[j], label, margin, out_depth_mm, out_label, out_margin);
         empty[n_empty] = j;
         n_empty += has ? 0 : 1;
     }
@@ -544,9 +506,8 @@ inline void RegistrationPasses::resolve_depth_rows(const Registration& reg, floa
     int* empty = empty_.data() + static_cast<std::ptrdiff_t>(y0) * w;
     int n_empty = 0;
     for (int j = y0 * w; j < y1 * w; ++j) {
-        const rgbdgmm_u32 k = zk[j];
-        const bool has = k != RGBDGMM_REG_NONE;
-        out_depth_mm[j] = has ? rgbdgmm_reg_bits_float(k) : 0.0f;
+        const int has = zk[j] != RGBDGMM_REG_NONE;
+        rgbdgmm_reg_store_depth(j, has, zk[j], out_depth_mm);
         empty[n_empty] = j;
         n_empty += has ? 0 : 1;
     }

@@ -107,11 +107,6 @@ public:
             throw std::invalid_argument(std::string("rgbdgmm: the ") + Backend::name +
                                         " backend cannot register the depth foreground; use RegistrationOrder::raw_depth");
         allocate_result();
-        if (registers_foreground()) {
-            result_.registered_depth_mask = Plane<std::uint8_t>(width_, height_);
-            result_.registered_depth_margin = Plane<float>(width_, height_);
-            result_.registered_depth_mm = Plane<float>(width_, height_);
-        }
         // The host registration's scratch buffers are sized on first use:
         // engines that register by themselves never need them.
     }
@@ -342,21 +337,17 @@ private:
                                         " is too large (the model's planes must have fewer than 2^31 entries)");
         return height;
     }
+    /// Every plane of the table (frame.hpp) that this policy and order have,
+    /// on its grid: the depth mixture's is the depth camera's when the depth
+    /// foreground is registered.
     void allocate_result()
     {
-        if constexpr (P::has_colour) {
-            result_.colour_mask = Plane<std::uint8_t>(width_, height_);
-            result_.colour_margin = Plane<float>(width_, height_);
-            result_.colour_chroma = Plane<float>(width_, height_);
-            result_.colour_hue = Plane<float>(width_, height_);
-        }
-        if constexpr (P::depth_mixture) {
-            const int w = registers_foreground() ? depth_width_ : width_;
-            const int h = registers_foreground() ? depth_height_ : height_;
-            result_.depth_mask = Plane<std::uint8_t>(w, h);
-            result_.depth_margin = Plane<float>(w, h);
-        }
-        result_.fused_mask = Plane<std::uint8_t>(width_, height_);
+        const bool registering = registers_foreground();
+        for_each_plane(result_, [&](int, PlaneSource source, auto& plane) {
+            if (!has_plane<P>(source, registering)) return;
+            const bool depth_grid = source == PlaneSource::depth && registering;
+            plane = std::decay_t<decltype(plane)>(depth_grid ? depth_width_ : width_, depth_grid ? depth_height_ : height_);
+        });
     }
 
     void clear_model()
@@ -429,13 +420,11 @@ private:
     {
         if constexpr (P::has_depth) {
             depth_mm_.resize(static_cast<std::size_t>(depth_width_) * depth_height_);
-            registered_mm_.resize(static_cast<std::size_t>(width_) * height_);
+            registered_depth_.resize(static_cast<std::size_t>(width_) * height_);
             depth_to_mm<typename P::depth_layout>(depth, depth_mm_.data());
-            registration_->register_depth(depth_mm_.data(), registered_mm_.data());
-            using Depth = typename P::depth_layout;
-            registered_depth_.resize(registered_mm_.size());
-            for (std::size_t i = 0; i < registered_mm_.size(); ++i) registered_depth_[i] = Depth::from_mm(registered_mm_[i]);
-            return ImageView::of<Depth>(registered_depth_.data(), width_, height_);
+            registration_->register_depth(depth_mm_.data(), registered_depth_.mm.data());
+            registered_depth_.convert(0, width_ * height_);
+            return registered_depth_.view(width_, height_);
         }
         return depth;
     }
@@ -452,8 +441,7 @@ private:
     std::uint64_t frames_seen_ = 0;
     detail::ExclusiveUse in_use_;                 ///< one call at a time (exclusive_use.hpp)
     std::vector<float> depth_mm_;                 ///< the depth frame as float mm, for registration
-    std::vector<float> registered_mm_;            ///< raw_depth order: registered depth, float mm
-    std::vector<layout_element_t<typename P::depth_layout>> registered_depth_;  ///< ... in the policy's depth layout
+    RegisteredDepth<typename P::depth_layout> registered_depth_;  ///< raw_depth order: the registered depth frame
 };
 
 }  // namespace rgbdgmm

@@ -8,7 +8,9 @@
  *     float literal with an f suffix, sums in a fixed, written order;
  *   - min/max/clamp/rounding from this header only (OpenCL's builtins and
  *     std:: ones differ in NaN and rounding corners);
- *   - pointers into frame-sized memory carry RGBDGMM_GLOBAL.
+ *   - pointers into frame-sized memory carry RGBDGMM_GLOBAL (and
+ *     RGBDGMM_RESTRICT where a loop's planes never alias, so that it
+ *     vectorises).
  * With floating-point contraction off on both sides (-ffp-contract=off for the
  * host, the pragma below on the device) every backend then rounds identically.
  */
@@ -19,6 +21,7 @@
 #pragma OPENCL FP_CONTRACT OFF
 #define RGBDGMM_GLOBAL __global
 #define RGBDGMM_INLINE inline
+#define RGBDGMM_RESTRICT restrict
 typedef char rgbdgmm_i8;
 typedef uchar rgbdgmm_u8;
 typedef ushort rgbdgmm_u16;
@@ -28,6 +31,7 @@ typedef ushort rgbdgmm_u16;
 #include <cstring>
 #define RGBDGMM_GLOBAL
 #define RGBDGMM_INLINE static inline
+#define RGBDGMM_RESTRICT __restrict
 typedef std::int8_t rgbdgmm_i8;
 typedef std::uint8_t rgbdgmm_u8;
 typedef std::uint16_t rgbdgmm_u16;
@@ -125,6 +129,8 @@ typedef int rgbdgmm_vi;
 #define rgbdgmm_any(mask) ((mask) != 0)
 #define rgbdgmm_vload(p) (*(p))
 #define rgbdgmm_vstore(p, v) (*(p) = (v))
+#define rgbdgmm_vload_i(p) (*(p))
+#define rgbdgmm_vstore_i(p, v) (*(p) = (v))
 #define rgbdgmm_vstore_masked(p, mask, v) \
     do {                                   \
         if (mask) *(p) = (v);              \
@@ -146,6 +152,8 @@ typedef RGBDGMM_LANE_NAME(uchar, RGBDGMM_LANES) rgbdgmm_vu8;
 #define rgbdgmm_any(mask) any(mask)
 #define rgbdgmm_vload(p) RGBDGMM_LANE_NAME(vload, RGBDGMM_LANES)(0, p)
 #define rgbdgmm_vstore(p, v) RGBDGMM_LANE_NAME(vstore, RGBDGMM_LANES)(v, 0, p)
+#define rgbdgmm_vload_i(p) rgbdgmm_vload(p)
+#define rgbdgmm_vstore_i(p, v) rgbdgmm_vstore(p, v)
 #define rgbdgmm_vstore_masked(p, mask, v) rgbdgmm_vstore(p, select(rgbdgmm_vload(p), (v), (mask)))
 #define rgbdgmm_vload_u8(p) RGBDGMM_LANE_NAME(convert_int, RGBDGMM_LANES)(rgbdgmm_vload(p))
 #define rgbdgmm_vstore_u8(p, v) rgbdgmm_vstore(p, RGBDGMM_LANE_NAME(convert_uchar, RGBDGMM_LANES)(v))
@@ -177,6 +185,13 @@ RGBDGMM_INLINE RGBDGMM_HOT rgbdgmm_vf rgbdgmm_vload(const float* p)
     return v;
 }
 RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_vstore(float* p, rgbdgmm_vf v) { std::memcpy(p, &v, sizeof v); }
+RGBDGMM_INLINE RGBDGMM_HOT rgbdgmm_vi rgbdgmm_vload_i(const int* p)
+{
+    rgbdgmm_vi v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_vstore_i(int* p, rgbdgmm_vi v) { std::memcpy(p, &v, sizeof v); }
 /* Stores the lanes whose mask is set; the others keep the bytes they hold. */
 RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_vstore_masked(float* p, rgbdgmm_vi mask, rgbdgmm_vf v)
 {

@@ -65,45 +65,6 @@ typedef struct rgbdgmm_fusion_state {
     int output;  /* previous fused output, 0 or 1; starts at 0 */
 } rgbdgmm_fusion_state;
 
-/* ---- The fusion stage's per-pixel glue, pixel p of the fusion grid ----
- * Backends index and call: count every pixel, then for each pixel load its
- * input and state, run the rule, store what it gives. */
-
-/* Adds pixel p to the frame context's counts. */
-RGBDGMM_INLINE void rgbdgmm_fusion_count(int p, RGBDGMM_GLOBAL const rgbdgmm_u8* colour_mask,
-                                         RGBDGMM_GLOBAL const float* depth_margin, unsigned* colour_only,
-                                         unsigned* readings)
-{
-    *readings += (unsigned)rgbdgmm_fusion_has_reading(depth_margin[p]);
-    *colour_only += (unsigned)rgbdgmm_fusion_colour_only(colour_mask[p], depth_margin[p]);
-}
-
-/* Pixel p's rule input (the stages' planes, its depth in mm, the frame's
- * share) and its rule state. */
-RGBDGMM_INLINE void rgbdgmm_fusion_load(int p, RGBDGMM_GLOBAL const rgbdgmm_u8* colour_mask,
-                                        RGBDGMM_GLOBAL const float* colour_margin,
-                                        RGBDGMM_GLOBAL const float* colour_chroma,
-                                        RGBDGMM_GLOBAL const float* colour_hue, RGBDGMM_GLOBAL const rgbdgmm_u8* depth_mask,
-                                        RGBDGMM_GLOBAL const float* depth_margin, float depth_mm, float share,
-                                        RGBDGMM_GLOBAL const rgbdgmm_i8* counter, RGBDGMM_GLOBAL const rgbdgmm_u8* output,
-                                        rgbdgmm_fusion_input* in, rgbdgmm_fusion_state* state)
-{
-    *in = rgbdgmm_fusion_make_input(colour_mask[p], colour_margin[p], colour_chroma[p], colour_hue[p], depth_mask[p],
-                                    depth_margin[p], depth_mm, share);
-    state->counter = counter[p];
-    state->output = output[p];
-}
-
-/* Pixel p's new rule state and its fused mask value (the rule's 0 or 1 as a label). */
-RGBDGMM_INLINE void rgbdgmm_fusion_store(int p, const rgbdgmm_fusion_state* state, int fused,
-                                         RGBDGMM_GLOBAL rgbdgmm_i8* counter, RGBDGMM_GLOBAL rgbdgmm_u8* output,
-                                         RGBDGMM_GLOBAL rgbdgmm_u8* fused_mask)
-{
-    counter[p] = (rgbdgmm_i8)state->counter;
-    output[p] = (rgbdgmm_u8)state->output;
-    fused_mask[p] = (rgbdgmm_u8)(fused ? RGBDGMM_LABEL_FOREGROUND : RGBDGMM_LABEL_BACKGROUND);
-}
-
 /* List 1 of Amamra, Mouats and Aouf, as printed, with hysteresis length k:
  *
  *   colour == depth:          output = depth, counter = 0

@@ -16,9 +16,10 @@
  * colour_width*colour_height colour pixels; index i = y*width + x):
  *
  *   0. host fill   zkey[Nc] = winner[Nc] = RGBDGMM_REG_NONE
- *   1. scatter(i)  per depth pixel: project; target[i] = colour index or
- *                  RGBDGMM_REG_NONE; zbits[i] = bits of the sample's depth in
- *                  the colour camera (float Zc mm > 0); atomic
+ *   1. scatter(i)  per depth pixel (rgbdgmm_reg_sample, rgbdgmm_reg_lower):
+ *                  project; target[i] = colour index or RGBDGMM_REG_NONE;
+ *                  zbits[i] = bits of the sample's depth in the colour camera
+ *                  (float Zc mm > 0; RGBDGMM_REG_NONE with no target); atomic
  *                  min(zkey[target], zbits).
  *   2. claim(i)    per depth pixel: if zkey[target[i]] == zbits[i], atomic
  *                  min(winner[target], i).
@@ -63,9 +64,9 @@
  * pixel that lands nowhere. Larger than the bits of any finite float. */
 #define RGBDGMM_REG_NONE 0xFFFFFFFFu
 
-/* Samples projected per block: a loop of this constant count without
- * branches, which the host's compiler (RegistrationPasses::project_range)
- * and the device's (one block per work-item of the sample stage) vectorise. */
+/* Samples projected per block (rgbdgmm_reg_sample_range): a loop of this
+ * constant count without branches, which the host's compiler and the
+ * device's (one block per work-item of the banded sample stage) vectorise. */
 #define RGBDGMM_REG_SAMPLES 16
 
 /* Distance between two bands' spare slots past the image (in zkey and
@@ -187,15 +188,31 @@ RGBDGMM_INLINE RGBDGMM_HOT int rgbdgmm_reg_sample(const rgbdgmm_reg_params* p, i
     return j;
 }
 
-/* Pass 1 for depth pixel i: its sample, and zkey[target] (colour grid)
- * lowered atomically. */
-RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_reg_scatter(const rgbdgmm_reg_params* p, int i, RGBDGMM_GLOBAL const float* dir_x,
-                                        RGBDGMM_GLOBAL const float* dir_y, RGBDGMM_GLOBAL const float* dir_z,
-                                        RGBDGMM_GLOBAL const float* depth_mm, RGBDGMM_GLOBAL rgbdgmm_u32* target,
-                                        RGBDGMM_GLOBAL rgbdgmm_u32* zbits, RGBDGMM_ATOMIC_GLOBAL rgbdgmm_u32* zkey)
+/* Pass 1's samples of depth pixels [i0, i1): blocks of RGBDGMM_REG_SAMPLES,
+ * loops of a constant count without branches over planes that do not alias,
+ * which compilers vectorise, then the rest. */
+RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_reg_sample_range(const rgbdgmm_reg_params* p, int i0, int i1,
+                                                         RGBDGMM_GLOBAL const float* RGBDGMM_RESTRICT dir_x,
+                                                         RGBDGMM_GLOBAL const float* RGBDGMM_RESTRICT dir_y,
+                                                         RGBDGMM_GLOBAL const float* RGBDGMM_RESTRICT dir_z,
+                                                         RGBDGMM_GLOBAL const float* RGBDGMM_RESTRICT depth_mm,
+                                                         RGBDGMM_GLOBAL rgbdgmm_u32* RGBDGMM_RESTRICT target,
+                                                         RGBDGMM_GLOBAL rgbdgmm_u32* RGBDGMM_RESTRICT zbits)
 {
-    int j = rgbdgmm_reg_sample(p, i, dir_x, dir_y, dir_z, depth_mm, target, zbits);
-    if (j >= 0) rgbdgmm_atomic_min_u32(zkey + j, zbits[i]);
+    const rgbdgmm_reg_params q = *p;
+    int i = i0;
+    for (; i + RGBDGMM_REG_SAMPLES <= i1; i += RGBDGMM_REG_SAMPLES)
+        for (int k = 0; k < RGBDGMM_REG_SAMPLES; ++k) rgbdgmm_reg_sample(&q, i + k, dir_x, dir_y, dir_z, depth_mm, target, zbits);
+    for (; i < i1; ++i) rgbdgmm_reg_sample(&q, i, dir_x, dir_y, dir_z, depth_mm, target, zbits);
+}
+
+/* The rest of pass 1 for depth pixel i, after its sample: zkey[target]
+ * (colour grid) lowered atomically. */
+RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_reg_lower(int i, RGBDGMM_GLOBAL const rgbdgmm_u32* target,
+                                                  RGBDGMM_GLOBAL const rgbdgmm_u32* zbits,
+                                                  RGBDGMM_ATOMIC_GLOBAL rgbdgmm_u32* zkey)
+{
+    if (target[i] != RGBDGMM_REG_NONE) rgbdgmm_atomic_min_u32(zkey + target[i], zbits[i]);
 }
 
 /* Pass 2 for depth pixel i: among the samples at the nearest depth of their
@@ -221,8 +238,8 @@ RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_reg_claim(int i, RGBDGMM_GLOBAL const rg
  * lands anywhere. Plain unsigned minima and maxima, which vectorise:
  * RGBDGMM_REG_NONE never lowers first, and NONE + 1 wraps to 0, which never
  * raises end. */
-RGBDGMM_INLINE void rgbdgmm_reg_row_range(RGBDGMM_GLOBAL const rgbdgmm_u32* t, int width, rgbdgmm_u32* first,
-                                          rgbdgmm_u32* end)
+RGBDGMM_INLINE void rgbdgmm_reg_row_range(RGBDGMM_GLOBAL const rgbdgmm_u32* t, int width,
+                                          RGBDGMM_GLOBAL rgbdgmm_u32* first, RGBDGMM_GLOBAL rgbdgmm_u32* end)
 {
     rgbdgmm_u32 lo = RGBDGMM_REG_NONE;
     rgbdgmm_u32 hi = 0u;
@@ -276,6 +293,24 @@ RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_reg_nearest_band(int depth_width, int de
     }
 }
 
+/* Passes 1-2 for colour rows [y0, y1): their zkey emptied, then
+ * rgbdgmm_reg_nearest_band with the band's spare slot. */
+RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_reg_nearest_rows(const rgbdgmm_reg_params* p, int y0, int y1, rgbdgmm_u32 spare,
+                                                         RGBDGMM_GLOBAL const rgbdgmm_u32* row_first,
+                                                         RGBDGMM_GLOBAL const rgbdgmm_u32* row_end,
+                                                         RGBDGMM_GLOBAL const rgbdgmm_u32* target,
+                                                         RGBDGMM_GLOBAL const rgbdgmm_u32* zbits,
+                                                         RGBDGMM_GLOBAL rgbdgmm_u32* zkey,
+                                                         RGBDGMM_GLOBAL rgbdgmm_u32* winner, int with_winner)
+{
+    rgbdgmm_u32 lo = (rgbdgmm_u32)(y0 * p->colour_width);
+    rgbdgmm_u32 span = (rgbdgmm_u32)((y1 - y0) * p->colour_width);
+    for (rgbdgmm_u32 j = lo; j < lo + span; ++j) zkey[j] = RGBDGMM_REG_NONE;
+    if (span == 0u) return; /* an empty band owns no spare slot */
+    rgbdgmm_reg_nearest_band(p->depth_width, p->depth_height, row_first, row_end, target, zbits, zkey, winner, lo, span,
+                             spare, with_winner);
+}
+
 /* One candidate pair for crack fill: colour pixels ja and jb on opposite
  * sides. If both have samples within the tolerance, the nearer of them (ja
  * on a tie) replaces *best when strictly nearer than *best_key. */
@@ -327,9 +362,23 @@ RGBDGMM_INLINE RGBDGMM_HOT int rgbdgmm_reg_crack_source(const rgbdgmm_reg_params
     return best;
 }
 
-/* Pass 3 for colour pixel (x, y): depth (mm, 0 = none), the winning depth
- * pixel's label (0 if none) and margin (RGBDGMM_MARGIN_NO_READING if none).
- * fill: 0 or 1. */
+/* Colour pixel j's registered outputs from its source's sample: depth (mm,
+ * 0 = none), the winning depth pixel's label (0 if none) and margin
+ * (RGBDGMM_MARGIN_NO_READING if none). has = 0: no sample; src must still be
+ * a valid depth index (it is read, then dropped, so that no branch decides). */
+RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_reg_store(int j, int has, rgbdgmm_u32 key, rgbdgmm_u32 src,
+                                                  RGBDGMM_GLOBAL const rgbdgmm_u8* label_in,
+                                                  RGBDGMM_GLOBAL const float* margin_in, RGBDGMM_GLOBAL float* depth_out,
+                                                  RGBDGMM_GLOBAL rgbdgmm_u8* label_out, RGBDGMM_GLOBAL float* margin_out)
+{
+    rgbdgmm_u8 label = label_in[src];
+    float margin = margin_in[src];
+    depth_out[j] = has ? rgbdgmm_reg_bits_float(key) : 0.0f;
+    label_out[j] = has ? label : (rgbdgmm_u8)0;
+    margin_out[j] = has ? margin : RGBDGMM_MARGIN_NO_READING;
+}
+
+/* Pass 3 for colour pixel (x, y) (rgbdgmm_reg_store's outputs). fill: 0 or 1. */
 RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_reg_resolve(const rgbdgmm_reg_params* p, int x, int y, int fill,
                                         RGBDGMM_GLOBAL const rgbdgmm_u32* zkey,
                                         RGBDGMM_GLOBAL const rgbdgmm_u32* winner,
@@ -337,18 +386,16 @@ RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_reg_resolve(const rgbdgmm_reg_params* p,
                                         RGBDGMM_GLOBAL const float* margin_in, RGBDGMM_GLOBAL float* depth_out,
                                         RGBDGMM_GLOBAL rgbdgmm_u8* label_out, RGBDGMM_GLOBAL float* margin_out)
 {
-    int j = y * p->colour_width + x;
     int s = rgbdgmm_reg_crack_source(p, x, y, fill, zkey);
-    if (s < 0) {
-        depth_out[j] = 0.0f;
-        label_out[j] = (rgbdgmm_u8)0;
-        margin_out[j] = RGBDGMM_MARGIN_NO_READING;
-        return;
-    }
-    rgbdgmm_u32 src = winner[s];
-    depth_out[j] = rgbdgmm_reg_bits_float(zkey[s]);
-    label_out[j] = label_in[src];
-    margin_out[j] = margin_in[src];
+    int has = s >= 0;
+    rgbdgmm_reg_store(y * p->colour_width + x, has, has ? zkey[s] : 0u, has ? winner[s] : 0u, label_in, margin_in,
+                      depth_out, label_out, margin_out);
+}
+
+/* Colour pixel j's registered depth alone. */
+RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_reg_store_depth(int j, int has, rgbdgmm_u32 key, RGBDGMM_GLOBAL float* depth_out)
+{
+    depth_out[j] = has ? rgbdgmm_reg_bits_float(key) : 0.0f;
 }
 
 /* Pass 3 when only depth is registered (pass 2 skipped). */
@@ -356,7 +403,7 @@ RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_reg_resolve_depth(const rgbdgmm_reg_para
                                               RGBDGMM_GLOBAL const rgbdgmm_u32* zkey, RGBDGMM_GLOBAL float* depth_out)
 {
     int s = rgbdgmm_reg_crack_source(p, x, y, fill, zkey);
-    depth_out[y * p->colour_width + x] = s < 0 ? 0.0f : rgbdgmm_reg_bits_float(zkey[s]);
+    rgbdgmm_reg_store_depth(y * p->colour_width + x, s >= 0, s >= 0 ? zkey[s] : 0u, depth_out);
 }
 
 #endif /* RGBDGMM_KERNEL_REGISTRATION_H */

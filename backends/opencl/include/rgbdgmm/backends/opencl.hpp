@@ -56,11 +56,27 @@
 // handle.hpp (owning cl_* handles), device.hpp (DeviceInfo, list_devices,
 // choose_device), context.hpp (one context per device, the program cache),
 // staging.hpp (pinned staging buffers), kernel_args.hpp (set_args),
-// engine_buffers.hpp (an engine's model, frame slots and registration
-// buffers), engine.hpp (OpenCLBackend, PipelinedSegmenter).
+// stage_list.h and stages.hpp (the entry points and their parameters, listed
+// once for the kernels and the host), engine_buffers.hpp (an engine's model,
+// frame slots and registration buffers), engine.hpp (OpenCLBackend); this
+// header adds PipelinedSegmenter.
 #pragma once
 
 #include "rgbdgmm/backends/opencl/context.hpp"
 #include "rgbdgmm/backends/opencl/device.hpp"
 #include "rgbdgmm/backends/opencl/engine.hpp"
 #include "rgbdgmm/backends/opencl/error.hpp"
+#include "rgbdgmm/segmenter.hpp"
+
+namespace rgbdgmm {
+namespace opencl {
+
+/// The overlapped front end: Segmenter's submit() / receive() on this
+/// backend (segmenter.hpp). Results come back in submission order, each equal
+/// to what apply() on any backend gives for that frame; at most
+/// pipeline_depth frames are in flight.
+template <class P>
+using PipelinedSegmenter = Segmenter<P, OpenCLBackend>;
+
+}  // namespace opencl
+}  // namespace rgbdgmm

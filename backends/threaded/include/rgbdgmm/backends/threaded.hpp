@@ -1,10 +1,11 @@
 // rgbdgmm/backends/threaded.hpp - the CPU backend: a persistent pool of
-// worker threads running the scalar backend's stage functions on row bands.
+// worker threads running the host's stage functions (host/rows.hpp) on row
+// bands.
 //
 //   rgbdgmm::Segmenter<P, rgbdgmm::ThreadedBackend> seg(640, 480, params, {/*threads=*/4});
 //
 // Why its bytes equal the scalar backend's, whatever the thread count: every
-// pixel's update reads and writes only that pixel's planes, and the scalar
+// pixel's update reads and writes only that pixel's planes, and the host's
 // stage functions take a row range, so how the rows are cut into bands and
 // which thread runs a band cannot change a result. tests/test_backends.cpp
 // compares it with the scalar backend byte for byte after every frame.
@@ -13,7 +14,7 @@
 // lane vectors: each band's rows run RGBDGMM_LANES pixels side by side in
 // SIMD registers (kernel/compat.h); the lane count never changes a byte.
 // Bands are whole rows and a row's last, partial batch goes through a padded
-// copy (scalar::update_lanes), so no thread touches another band's pixels.
+// copy (host::update_batch), so no thread touches another band's pixels.
 //
 // Registration (engine_contract.hpp: process_registered and
 // process_raw_registered) runs the passes of kernel/registration.h on bands
@@ -45,7 +46,8 @@
 #include <utility>
 #include <vector>
 
-#include "rgbdgmm/backends/scalar.hpp"
+#include "rgbdgmm/depth.hpp"
+#include "rgbdgmm/host/rows.hpp"
 #include "rgbdgmm/kernel/registration.h"
 #include "rgbdgmm/registration.hpp"
 
@@ -195,11 +197,11 @@ struct Options {
 
 }  // namespace threaded
 
-// The engine runs the scalar stage functions, whose code depends on the lane
+// The engine runs the host's stage functions, whose code depends on the lane
 // count: like them it is in the lane namespace (kernel/compat.h).
 inline namespace RGBDGMM_LANE_ABI {
 
-/// Backend tag: worker threads on row bands, running the scalar stage functions.
+/// Backend tag: worker threads on row bands, running the host's stage functions.
 struct ThreadedBackend {
     static constexpr const char* name = "threaded";
     using Options = threaded::Options;
@@ -215,8 +217,8 @@ struct ThreadedBackend {
         /// Every stage, colour and depth on one grid.
         void process(const FrameInputs& in, const FrameParams& fp, Result& out)
         {
-            on_bands(height_, [&](int y0, int y1) { scalar::mixture_rows<P>(state_, in, fp, out, y0, y1); });
-            fuse(in, out);
+            on_bands(height_, [&](int y0, int y1) { host::mixture_rows<P>(state_, in, fp, out, y0, y1); });
+            fuse(in, out, host::FusionDepth::own_grid);
         }
         /// Foreground order (engine_contract.hpp): mixtures, the
         /// registration passes, fusion on the registered planes.
@@ -230,11 +232,11 @@ struct ThreadedBackend {
             const int project_bands = band_count(reg.depth_height());
             pool_.run(colour_bands + depth_bands + project_bands, [&](int b) {
                 if (b < colour_bands) {
-                    if constexpr (P::has_colour) scalar::colour_rows<P>(state_, in, fp, out, cut(height_, colour_bands, b),
+                    if constexpr (P::has_colour) host::colour_rows<P>(state_, in, fp, out, cut(height_, colour_bands, b),
                                                                         cut(height_, colour_bands, b + 1));
                 } else if (b < colour_bands + depth_bands) {
                     const int k = b - colour_bands;
-                    scalar::depth_rows<P>(state_, in, fp, out, cut(dh, depth_bands, k), cut(dh, depth_bands, k + 1));
+                    host::depth_rows<P>(state_, in, fp, out, cut(dh, depth_bands, k), cut(dh, depth_bands, k + 1));
                 } else {
                     const int k = b - colour_bands - depth_bands;
                     project_rows(reg, in.depth, cut(reg.depth_height(), project_bands, k),
@@ -247,7 +249,7 @@ struct ThreadedBackend {
                                      out.registered_depth_mm.data.data(), out.registered_depth_mask.data.data(),
                                      out.registered_depth_margin.data.data(), y0, y1);
             });
-            fuse(in, out);
+            fuse(in, out, host::FusionDepth::registered);
         }
         /// Raw-depth order (engine_contract.hpp): registers
         /// in.depth into the colour grid, then every stage of process().
@@ -260,10 +262,10 @@ struct ThreadedBackend {
             const FrameInputs registered{in.colour, registered_.view(width_, height_)};
             on_bands(reg.colour_height(), [&](int y0, int y1) {
                 passes_.resolve_depth_rows(reg, registered_.mm.data(), y0, y1);
-                registered_.store(y0 * width_, y1 * width_);
-                scalar::mixture_rows<P>(state_, registered, fp, out, y0, y1);
+                registered_.convert(y0 * width_, y1 * width_);
+                host::mixture_rows<P>(state_, registered, fp, out, y0, y1);
             });
-            fuse(registered, out);
+            fuse(registered, out, host::FusionDepth::own_grid);
         }
         const State& state() const { return state_; }
         void set_state(const State& s) { state_ = s; }
@@ -280,12 +282,13 @@ struct ThreadedBackend {
     private:
         /// Fusion on the colour grid's bands, after each stream's counts are
         /// summed over its bands (integers: the sum has no order to keep).
-        void fuse(const FrameInputs& in, Result& out)
+        void fuse(const FrameInputs& in, Result& out, host::FusionDepth from)
         {
             if constexpr (P::counts_frame) {
                 for (std::atomic<unsigned>& c : counts_) c.store(0);
+                const rgbdgmm_fusion_planes planes = host::fusion_planes(state_, out, from);
                 on_stream_bands([&](int s, int y0, int y1) {
-                    const scalar::FusionCounts c = scalar::fusion_counts(out, y0, y1);
+                    const host::FusionCounts c = host::fusion_counts(planes, width_, y0, y1);
                     counts_[2 * static_cast<std::size_t>(s)] += c.colour_only;
                     counts_[2 * static_cast<std::size_t>(s) + 1] += c.readings;
                 });
@@ -293,7 +296,7 @@ struct ThreadedBackend {
                     shares_[s] = rgbdgmm_fusion_share(counts_[2 * s].load(), counts_[2 * s + 1].load());
             }
             on_stream_bands([&](int s, int y0, int y1) {
-                scalar::output_rows<P>(state_, in, out, shares_[static_cast<std::size_t>(s)], y0, y1);
+                host::output_rows<P>(state_, in, out, from, shares_[static_cast<std::size_t>(s)], y0, y1);
             });
         }
         /// Runs f(stream, y0, y1) on bands of the colour grid that each lie
@@ -355,26 +358,6 @@ struct ThreadedBackend {
             passes_.project_rows(reg, mm, y0, y1);
         }
 
-        /// The registered raw depth in the policy's depth layout, converted
-        /// from millimetres as Segmenter::register_raw_depth converts it: the
-        /// one place the engine depends on the layout's storage.
-        struct RegisteredDepth {
-            using Depth = typename P::depth_layout;
-            std::vector<float> mm;
-            std::vector<layout_element_t<Depth>> depth;  ///< mm in the policy's depth layout
-            void resize(std::size_t n)
-            {
-                mm.resize(n);
-                depth.resize(n);
-            }
-            /// Converts elements [j0, j1) of mm (the layout's from_mm, as the front end does).
-            void store(int j0, int j1)
-            {
-                for (int j = j0; j < j1; ++j) depth[static_cast<std::size_t>(j)] = Depth::from_mm(mm[static_cast<std::size_t>(j)]);
-            }
-            ImageView view(int width, int height) const { return ImageView::of<Depth>(depth.data(), width, height); }
-        };
-
         State state_;
         int width_;
         int height_;
@@ -384,7 +367,7 @@ struct ThreadedBackend {
         std::vector<std::atomic<unsigned>> counts_ = std::vector<std::atomic<unsigned>>(2);  ///< per stream: colour only, readings
         std::vector<float> shares_ = std::vector<float>(1, 0.0f);                           ///< per stream: the frame's share
         RegistrationPasses passes_;    // registration scratch
-        RegisteredDepth registered_;  // raw-depth order: the registered frame
+        RegisteredDepth<typename P::depth_layout> registered_;  // raw-depth order: the registered frame
     };
 };
 

@@ -7,8 +7,9 @@
 // only index and call include/rgbdgmm/kernel/, embedded with it into a
 // generated header at build time (cmake/embed_kernels.cmake), so nothing is
 // read from disk at run time; the policy reaches them as -D options and its
-// fusion rule as kernel text. Each stage is a kernel of its own (colour
-// mixture, depth mixture, fusion).
+// fusion rule as kernel text. Each stage is a kernel of its own, as
+// stage_list.h lists them; run<Stage> sets its arguments through that list
+// (stages.hpp) and enqueues it.
 //
 // Pipeline (Fig. 4(a) of the paper). Each engine owns three in-order queues
 // (upload, compute, download) and `pipeline_depth` slots of pinned input and
@@ -49,13 +50,13 @@
 #include "rgbdgmm/backends/opencl/kernel_args.hpp"
 #include "rgbdgmm/backends/opencl/options.hpp"
 #include "rgbdgmm/backends/opencl/program.hpp"
+#include "rgbdgmm/backends/opencl/stages.hpp"
 #include "rgbdgmm/backends/opencl/staging.hpp"
 #include "rgbdgmm/frame.hpp"
 #include "rgbdgmm/kernel/registration.h"
 #include "rgbdgmm/params.hpp"
 #include "rgbdgmm/policy.hpp"
 #include "rgbdgmm/registration.hpp"
-#include "rgbdgmm/segmenter.hpp"
 #include "rgbdgmm/state.hpp"
 
 namespace rgbdgmm {
@@ -229,43 +230,41 @@ struct OpenCLBackend {
         cl_mem register_raw_depth(const Registration& reg, Slot& s)
         {
             nearest_samples(reg, s.depth.device.get(), s.ev_up_depth.get(), false);
-            cl_kernel k = resolve_depth_kernel_.get();
-            opencl::set_args(k, reg.params(), cl_int(reg.fills_cracks() ? 1 : 0), reg_.zkey.get(),
-                             reg_.registered_mm.get(), reg_.registered_depth.get());
-            launch("resolve_depth", k, reg_.colour_global, &s.ev_compute);
+            run<opencl::stage::reg_resolve_depth_stage>({reg_.colour_global, &s.ev_compute}, reg.params(), fills(reg),
+                                                reg_.zkey.get(), reg_.registered_mm.get(), reg_.registered_depth.get(),
+                                                cl_int(reg_.colour_pixels));
             return reg_.registered_depth.get();
         }
+        /// A plane group's device buffers in slot s, as arguments (kernel/planes.h).
+#define RGBDGMM_SLOT_DEVICE(type, name) s.device(plane::name),
+#define RGBDGMM_SLOT_PLANES(group) group(RGBDGMM_SLOT_DEVICE, RGBDGMM_PLANE_TYPE)
         /// Stage 1: the colour (or augmented B,G,R,D) mixture.
         void colour_stage(const FrameParams& fp, Slot& s, cl_mem depth_in)
         {
-            cl_kernel k = colour_kernel_.get();
-            opencl::set_args(k, colour_.weight.get(), colour_.variance.get(), colour_.mean.get(), colour_.modes.get(),
-                             s.colour.device.get(), depth_in, cl_int(plane_), fp.colour, fp.augmented_depth_scale,
-                             s.colour_mask.device.get(), s.colour_margin.device.get(), s.colour_chroma.device.get(),
-                             s.colour_hue.device.get());
-            launch("colour", k, mixture_global(plane_), &s.ev_compute,
-                   {s.ev_up_colour.get(), P::augmented ? s.ev_up_depth.get() : nullptr});
+            run<opencl::stage::colour_stage>({mixture_global(plane_), &s.ev_compute,
+                                      {s.ev_up_colour.get(), P::augmented ? s.ev_up_depth.get() : nullptr}},
+                                     colour_.weight.get(), colour_.variance.get(), colour_.mean.get(), colour_.modes.get(),
+                                     s.colour.device.get(), depth_in, fp.colour, fp.augmented_depth_scale,
+                                     RGBDGMM_SLOT_PLANES(RGBDGMM_COLOUR_PLANES) cl_int(plane_));
         }
         /// Stage 2: the depth mixture, on the depth grid.
         void depth_stage(const FrameParams& fp, Slot& s, cl_mem depth_in)
         {
-            cl_kernel k = depth_kernel_.get();
-            opencl::set_args(k, depth_.weight.get(), depth_.variance.get(), depth_.mean.get(), depth_.modes.get(),
-                             depth_in, cl_int(depth_plane_), fp.depth, s.depth_mask.device.get(),
-                             s.depth_margin.device.get());
-            launch("depth", k, mixture_global(depth_plane_), &s.ev_compute,
-                   {s.ev_up_depth.get()});
+            run<opencl::stage::depth_stage>({mixture_global(depth_plane_), &s.ev_compute, {s.ev_up_depth.get()}},
+                                    depth_.weight.get(), depth_.variance.get(), depth_.mean.get(), depth_.modes.get(),
+                                    depth_in, fp.depth, RGBDGMM_SLOT_PLANES(RGBDGMM_DEPTH_PLANES) cl_int(depth_plane_));
         }
+#undef RGBDGMM_SLOT_PLANES
+#undef RGBDGMM_SLOT_DEVICE
         /// Foreground order: the depth foreground into the colour grid (the
         /// depth frame as uploaded, the masks the depth stage wrote).
         void register_depth_foreground(const Registration& reg, Slot& s)
         {
             nearest_samples(reg, s.depth.device.get(), nullptr, true);
-            cl_kernel r = resolve_kernel_.get();
-            opencl::set_args(r, reg.params(), cl_int(reg.fills_cracks() ? 1 : 0), reg_.zkey.get(), reg_.winner.get(),
-                             s.depth_mask.device.get(), s.depth_margin.device.get(), s.registered_mm.device.get(),
-                             s.registered_mask.device.get(), s.registered_margin.device.get());
-            launch("resolve", r, reg_.colour_global, &s.ev_compute);
+            run<opencl::stage::reg_resolve_stage>({reg_.colour_global, &s.ev_compute}, reg.params(), fills(reg), reg_.zkey.get(),
+                                          reg_.winner.get(), s.device(plane::depth_mask), s.device(plane::depth_margin),
+                                          s.device(plane::registered_depth_mm), s.device(plane::registered_depth_mask),
+                                          s.device(plane::registered_depth_margin), cl_int(reg_.colour_pixels));
         }
         /// The frame's two counts for the fusion rule's frame context, from
         /// zero. Rules that do not count keep the zeros clear() left: a share of 0.
@@ -275,22 +274,20 @@ struct OpenCLBackend {
             opencl::check(clEnqueueFillBuffer(compute_.get(), fusion_counts_.get(), &zero, sizeof zero, 0,
                                               2 * static_cast<std::size_t>(streams_) * sizeof zero, 0, nullptr, nullptr),
                           "clEnqueueFillBuffer(fusion counts)");
-            cl_kernel c = count_kernel_.get();
-            opencl::set_args(c, s.colour_mask.device.get(), s.fusion_depth_margin(), fusion_counts_.get(),
-                             cl_int(plane_ / streams_), cl_int(count_stride_));
-            launch("fusion_count", c, count_stride_ * static_cast<std::size_t>(streams_), &s.ev_compute);
+            const std::size_t items = count_stride_ * static_cast<std::size_t>(streams_);
+            run<opencl::stage::fusion_count_stage>({items, &s.ev_compute}, s.device(plane::colour_mask), s.fusion_depth_margin(),
+                                           fusion_counts_.get(), cl_int(plane_ / streams_), cl_int(count_stride_),
+                                           cl_int(items));
         }
         /// Stage 3: fusion (on the registered planes in the foreground order).
         void fuse_stage(Slot& s, cl_mem depth_in)
         {
-            cl_kernel k = s.registered ? fuse_registered_kernel_.get() : fuse_kernel_.get();
-            opencl::set_args(k, s.colour_mask.device.get(), s.colour_margin.device.get(), s.colour_chroma.device.get(),
-                             s.colour_hue.device.get(), s.fusion_depth_mask(), s.fusion_depth_margin(),
-                             s.registered ? s.registered_mm.device.get() : depth_in, fusion_counts_.get(),
-                             cl_int(plane_ / streams_), fusion_counter_.get(), fusion_output_.get(),
-                             s.fused_mask.device.get(), cl_int(plane_));
-            launch(s.registered ? "fuse_registered" : "fuse", k, round_up(static_cast<std::size_t>(plane_), 64),
-                   &s.ev_compute);
+            run<opencl::stage::fuse_stage>({round_up(static_cast<std::size_t>(plane_), 64), &s.ev_compute},
+                                   s.device(plane::colour_mask), s.device(plane::colour_margin), s.device(plane::colour_chroma),
+                                   s.device(plane::colour_hue), s.fusion_depth_mask(), s.fusion_depth_margin(),
+                                   fusion_counter_.get(), fusion_output_.get(), s.device(plane::fused_mask),
+                                   fusion_counts_.get(), cl_int(plane_ / streams_), cl_int(s.registered ? 1 : 0),
+                                   s.registered ? s.device(plane::registered_depth_mm) : dummy_.get(), depth_in, cl_int(plane_));
         }
         /// Downloads every output of the slot once the frame is computed,
         /// into its staging or straight into s.direct's planes.
@@ -298,18 +295,17 @@ struct OpenCLBackend {
         {
             cl_event computed = s.ev_compute.get();
             opencl::detail::Event last;
-            const std::array<opencl::detail::Staged*, 10> outputs = s.outputs();
-            std::array<std::pair<void*, std::size_t>, 10> direct{};
+            std::array<std::pair<void*, std::size_t>, plane::count> direct{};
             if (s.direct) direct = Slot::planes_of(*s.direct);
-            for (std::size_t k = 0; k < outputs.size(); ++k) {
-                opencl::detail::Staged* o = outputs[k];
-                if (o->bytes == 0) continue;
-                if (!downloads(s, o)) continue;
-                if (s.direct && direct[k].second != o->bytes)
+            for (int k = 0; k < plane::count; ++k) {
+                opencl::detail::Staged& o = s.out[static_cast<std::size_t>(k)];
+                if (o.bytes == 0 || !downloads(s, k)) continue;
+                if (s.direct && direct[static_cast<std::size_t>(k)].second != o.bytes)
                     throw std::logic_error("rgbdgmm: OpenCLBackend: a Result plane of another size than the engine's");
                 cl_event e = nullptr;
-                opencl::check(clEnqueueReadBuffer(download_.get(), o->device.get(), CL_FALSE, 0, o->bytes,
-                                                  s.direct ? direct[k].first : o->host, 1, &computed, &e),
+                opencl::check(clEnqueueReadBuffer(download_.get(), o.device.get(), CL_FALSE, 0, o.bytes,
+                                                  s.direct ? direct[static_cast<std::size_t>(k)].first : o.host, 1,
+                                                  &computed, &e),
                               "clEnqueueReadBuffer");
                 last.reset(e);
             }
@@ -317,23 +313,33 @@ struct OpenCLBackend {
             clFlush(download_.get());
         }
 
-        /// Whether the frame in `s` downloads output `o`: the registered
-        /// planes only for a registered frame, the float planes only with
+        /// Whether the frame in `s` downloads plane k: the registered planes
+        /// only for a registered frame, the float planes only with
         /// Outputs::all.
-        bool downloads(const Slot& s, const opencl::detail::Staged* o) const
+        bool downloads(const Slot& s, int k) const
         {
-            if (!s.registered && (o == &s.registered_mm || o == &s.registered_mask || o == &s.registered_margin))
-                return false;
-            return options_.outputs == Outputs::all || !s.is_float_plane(o);
+            if (plane::source(k) == PlaneSource::registration && !s.registered) return false;
+            return options_.outputs == Outputs::all || plane::is_mask(k);
         }
 
-        /// One launch of `k` over `global` work-items on the compute queue,
-        /// after those of `after` that are not null (the upload queue's
-        /// events; the compute queue orders the kernels among themselves).
-        /// Its event goes into *done, where given. Work-groups of `group`
-        /// work-items; 0 = the engine's (Options::work_group_size).
+        struct Launch {
+            std::size_t global;
+            opencl::detail::Event* done = nullptr;
+            std::array<cl_event, 2> after{};
+            std::size_t group = 0;
+        };
+        /// Sets Stage's arguments, checked against stage_list.h, and
+        /// enqueues it as `how` says (launch()).
+        template <class Stage, class... Args>
+        void run(const Launch& how, const Args&... args)
+        {
+            cl_kernel k = kernels_[Stage::index].get();
+            opencl::set_stage_args<Stage>(k, args...);
+            launch(Stage::kernel, k, how.global, how.done, how.after, how.group);
+        }
+        static cl_int fills(const Registration& reg) { return reg.fills_cracks() ? 1 : 0; }
         void launch(const char* stage, cl_kernel k, std::size_t global, opencl::detail::Event* done,
-                    std::array<cl_event, 2> after = {}, std::size_t group = 0)
+                    std::array<cl_event, 2> after, std::size_t group)
         {
             cl_event waits[2];
             cl_uint count = 0;
@@ -351,30 +357,29 @@ struct OpenCLBackend {
         /// if any): zkey, and with_winner the winner, of every colour pixel.
         void nearest_samples(const Registration& reg, cl_mem depth, cl_event after, bool with_winner)
         {
-            if (!banded_) {
-                reset_keys(with_winner);
-                scatter(reg, depth, after);
-                if (!with_winner) return;
-                cl_kernel c = claim_kernel_.get();
-                opencl::set_args(c, reg_.target.get(), reg_.zbits.get(), reg_.zkey.get(), reg_.winner.get(),
-                                 cl_int(reg_.depth_pixels));
-                launch("claim", c, reg_.depth_global, nullptr);
+            const int scatter = banded_ ? 0 : 1;
+            if (scatter) reset_keys(with_winner);
+            const int per_item = banded_ ? RGBDGMM_REG_SAMPLES : 1;
+            const cl_int depth_pixels = cl_int(reg_.depth_pixels);
+            run<opencl::stage::reg_sample_stage>({round_up((reg_.depth_pixels + per_item - 1) / per_item, 64), nullptr, {after}},
+                                         reg.params(), cl_int(per_item), cl_int(scatter), reg_.dir_x.get(),
+                                         reg_.dir_y.get(), reg_.dir_z.get(), depth, reg_.mm.get(), reg_.target.get(),
+                                         reg_.zbits.get(), reg_.zkey.get(), depth_pixels);
+            if (scatter) {
+                if (with_winner)
+                    run<opencl::stage::reg_claim_stage>({reg_.depth_global}, reg_.target.get(), reg_.zbits.get(),
+                                                reg_.zkey.get(), reg_.winner.get(), depth_pixels);
                 return;
             }
-            cl_kernel k = sample_kernel_.get();
-            opencl::set_args(k, reg.params(), reg_.dir_x.get(), reg_.dir_y.get(), reg_.dir_z.get(), depth,
-                             reg_.mm.get(), reg_.target.get(), reg_.zbits.get(), cl_int(reg_.depth_pixels));
-            launch("sample", k, round_up((reg_.depth_pixels + RGBDGMM_REG_SAMPLES - 1) / RGBDGMM_REG_SAMPLES, 64), nullptr, {after});
-            cl_kernel r = row_range_kernel_.get();
-            opencl::set_args(r, reg_.target.get(), cl_int(reg.depth_width()), cl_int(reg.depth_height()),
-                             reg_.row_first.get(), reg_.row_end.get());
-            launch("row_range", r, round_up(static_cast<std::size_t>(reg.depth_height()), 64), nullptr);
-            cl_kernel n = nearest_kernel_.get();
-            opencl::set_args(n, reg.params(), cl_int(reg_.band_rows), cl_int(with_winner ? 1 : 0), reg_.row_first.get(),
-                             reg_.row_end.get(), reg_.target.get(), reg_.zbits.get(), reg_.zkey.get(), reg_.winner.get());
+            run<opencl::stage::reg_row_range_stage>({round_up(static_cast<std::size_t>(reg.depth_height()), 64)},
+                                            reg_.target.get(), cl_int(reg.depth_width()), reg_.row_first.get(),
+                                            reg_.row_end.get(), cl_int(reg.depth_height()));
             // A band is a large piece of work: one per work-group, so that
             // the device spreads them over all its cores.
-            launch("nearest", n, static_cast<std::size_t>(reg_.bands), nullptr, {}, 1);
+            run<opencl::stage::reg_nearest_stage>({static_cast<std::size_t>(reg_.bands), nullptr, {}, 1}, reg.params(),
+                                          cl_int(reg_.band_rows), cl_int(with_winner ? 1 : 0), reg_.row_first.get(),
+                                          reg_.row_end.get(), reg_.target.get(), reg_.zbits.get(), reg_.zkey.get(),
+                                          reg_.winner.get(), cl_int(reg_.bands));
         }
         /// Pass 0 on the compute queue: no sample yet.
         void reset_keys(bool with_winner)
@@ -389,15 +394,6 @@ struct OpenCLBackend {
                                                   nullptr, nullptr),
                               "clEnqueueFillBuffer(winner)");
         }
-        /// Pass 1 over the depth grid, after the upload `after` (if any).
-        void scatter(const Registration& reg, cl_mem depth, cl_event after)
-        {
-            cl_kernel k = scatter_kernel_.get();
-            opencl::set_args(k, reg.params(), reg_.dir_x.get(), reg_.dir_y.get(), reg_.dir_z.get(), depth,
-                             reg_.mm.get(), reg_.target.get(), reg_.zbits.get(), reg_.zkey.get(),
-                             cl_int(reg_.depth_pixels));
-            launch("scatter", k, reg_.depth_global, nullptr, {after});
-        }
         /// Device buffers for `reg` (built on its first use, kept while the
         /// same Registration comes back), the registered output planes, and
         /// depth upload staging of depth_w x depth_h.
@@ -410,47 +406,19 @@ struct OpenCLBackend {
                 reg.depth_height() != depth_h)
                 throw std::invalid_argument("rgbdgmm: OpenCLBackend: the registration's sizes do not match the engine's");
             if (reg_.owner == &reg) return;
-            using opencl::detail::make_buffer;
             cl_context c = ctx_->get();
-            const std::size_t nd = reg.depth_pixels();
+            reg_.create(c, compute_.get(), reg, banded_, bytes_per_pixel(P::depth_layout::format));
             const std::size_t nc = reg.colour_pixels();
-            reg_.depth_pixels = nd;
-            reg_.colour_pixels = nc;
-            reg_.depth_global = round_up(nd, 64);
-            reg_.colour_global = round_up(nc, 64);
-            auto upload = [&](opencl::detail::Mem& m, const std::vector<float>& v) {
-                m = make_buffer(c, CL_MEM_READ_ONLY, v.size() * sizeof(float));
-                opencl::check(clEnqueueWriteBuffer(compute_.get(), m.get(), CL_TRUE, 0, v.size() * sizeof(float), v.data(),
-                                                   0, nullptr, nullptr),
-                              "clEnqueueWriteBuffer(registration table)");
-            };
-            upload(reg_.dir_x, reg.dir_x());
-            upload(reg_.dir_y, reg.dir_y());
-            upload(reg_.dir_z, reg.dir_z());
-            reg_.mm = make_buffer(c, CL_MEM_READ_WRITE, nd * sizeof(float));
-            reg_.target = make_buffer(c, CL_MEM_READ_WRITE, nd * sizeof(cl_uint));
-            reg_.zbits = make_buffer(c, CL_MEM_READ_WRITE, nd * sizeof(cl_uint));
-            // Banded: about 64 bands (a few per thread on the CPUs that run
-            // them), each with its spare slot past the image.
-            reg_.band_rows = (reg.colour_height() + 63) / 64;
-            reg_.bands = (reg.colour_height() + reg_.band_rows - 1) / reg_.band_rows;
-            const std::size_t slots = nc + (banded_ ? RGBDGMM_REG_SPARE_STRIDE * static_cast<std::size_t>(reg_.bands) : 0);
-            reg_.zkey = make_buffer(c, CL_MEM_READ_WRITE, slots * sizeof(cl_uint));
-            reg_.winner = make_buffer(c, CL_MEM_READ_WRITE, slots * sizeof(cl_uint));
-            reg_.row_first = make_buffer(c, CL_MEM_READ_WRITE, static_cast<std::size_t>(reg.depth_height()) * sizeof(cl_uint));
-            reg_.row_end = make_buffer(c, CL_MEM_READ_WRITE, static_cast<std::size_t>(reg.depth_height()) * sizeof(cl_uint));
-            reg_.registered_mm = make_buffer(c, CL_MEM_READ_WRITE, nc * sizeof(float));
-            reg_.registered_depth = make_buffer(c, CL_MEM_READ_WRITE, nc * bytes_per_pixel(P::depth_layout::format));
-            const std::size_t depth_bytes = nd * bytes_per_pixel(P::depth_layout::format);
+            const std::size_t depth_bytes = reg.depth_pixels() * bytes_per_pixel(P::depth_layout::format);
             for (Slot& s : slots_) {
                 if (s.depth.bytes != depth_bytes) {
                     s.depth.release();
                     s.depth.create(c, upload_.get(), depth_bytes, true);
                 }
-                if (P::depth_mixture && s.registered_mm.bytes == 0) {
-                    s.registered_mm.create(c, download_.get(), nc * sizeof(float), false);
-                    s.registered_mask.create(c, download_.get(), nc, false);
-                    s.registered_margin.create(c, download_.get(), nc * sizeof(float), false);
+                for (int k = 0; k < plane::count; ++k) {
+                    opencl::detail::Staged& o = s.out[static_cast<std::size_t>(k)];
+                    if (plane::source(k) == PlaneSource::registration && has_plane<P>(plane::source(k), true) && o.bytes == 0)
+                        o.create(c, download_.get(), nc * plane::element_bytes[k], false);
                 }
             }
             reg_.owner = &reg;
@@ -466,31 +434,15 @@ struct OpenCLBackend {
             cl_event e = s.ev_download.get();
             opencl::check(clWaitForEvents(1, &e), "clWaitForEvents");
             // A synchronous frame was downloaded into `out` itself.
-            auto copy = [&](const opencl::detail::Staged& from, auto& plane) {
-                if (!downloads(s, &from))
+            for_each_plane(out, [&](int k, PlaneSource source, auto& plane) {
+                const opencl::detail::Staged& from = s.out[static_cast<std::size_t>(k)];
+                if (!has_plane<P>(source, s.registered) || (source == PlaneSource::fusion && !P::fuses)) return;
+                if (!downloads(s, k))
                     plane = std::decay_t<decltype(plane)>{};  // Outputs::masks: empty, nothing stale (freed once)
                 else if (from.bytes && !s.direct)
                     std::memcpy(plane.data.data(), from.host, from.bytes);
-            };
-            if constexpr (P::has_colour) {
-                copy(s.colour_mask, out.colour_mask);
-                copy(s.colour_margin, out.colour_margin);
-                copy(s.colour_chroma, out.colour_chroma);
-                copy(s.colour_hue, out.colour_hue);
-            }
-            if constexpr (P::depth_mixture) {
-                copy(s.depth_mask, out.depth_mask);
-                copy(s.depth_margin, out.depth_margin);
-            }
-            if (s.registered) {
-                copy(s.registered_mm, out.registered_depth_mm);
-                copy(s.registered_mask, out.registered_depth_mask);
-                copy(s.registered_margin, out.registered_depth_margin);
-            }
-            if constexpr (P::fuses)
-                copy(s.fused_mask, out.fused_mask);
-            else
-                out.fused_mask.data = P::has_colour ? out.colour_mask.data : out.depth_mask.data;
+            });
+            if constexpr (!P::fuses) out.fused_mask.data = P::has_colour ? out.colour_mask.data : out.depth_mask.data;
             s.direct = nullptr;
             s.ev_up_colour.reset();
             s.ev_up_depth.reset();
@@ -563,7 +515,7 @@ struct OpenCLBackend {
         }
 
     private:
-        static std::size_t round_up(std::size_t n, std::size_t m) { return (n + m - 1) / m * m; }
+        static std::size_t round_up(std::size_t n, std::size_t m) { return opencl::detail::round_up(n, m); }
 
         /// The largest power of two, at most `wanted` and 16, that divides
         /// both grids' pixel counts, so every work-item's batch is whole.
@@ -588,27 +540,14 @@ struct OpenCLBackend {
                           "clGetDeviceInfo");
             if (fp & CL_FP_CORRECTLY_ROUNDED_DIVIDE_SQRT) build_options_ += " -cl-fp32-correctly-rounded-divide-sqrt";
             cl_program program = ctx_->program(opencl::program_source<P>(), build_options_);
-            auto kernel = [&](const char* name) {
+            // The program holds the stages this policy has (the -D defines);
+            // the others stay empty.
+            for (int i = 0; i < opencl::stage::count; ++i) {
                 cl_int st = CL_SUCCESS;
-                opencl::detail::Kernel k(clCreateKernel(program, name, &st));
-                opencl::check(st, name);
-                return k;
-            };
-            if constexpr (P::has_colour) colour_kernel_ = kernel("rgbdgmm_colour_stage");
-            if constexpr (P::depth_mixture) depth_kernel_ = kernel("rgbdgmm_depth_stage");
-            if constexpr (P::fuses) {
-                fuse_kernel_ = kernel("rgbdgmm_fuse_stage");
-                fuse_registered_kernel_ = kernel("rgbdgmm_fuse_registered_stage");
-                count_kernel_ = kernel("rgbdgmm_fusion_count_stage");
-            }
-            if constexpr (P::has_depth) {
-                scatter_kernel_ = kernel("rgbdgmm_reg_scatter_stage");
-                sample_kernel_ = kernel("rgbdgmm_reg_sample_stage");
-                row_range_kernel_ = kernel("rgbdgmm_reg_row_range_stage");
-                nearest_kernel_ = kernel("rgbdgmm_reg_nearest_stage");
-                claim_kernel_ = kernel("rgbdgmm_reg_claim_stage");
-                resolve_kernel_ = kernel("rgbdgmm_reg_resolve_stage");
-                resolve_depth_kernel_ = kernel("rgbdgmm_reg_resolve_depth_stage");
+                opencl::detail::Kernel k(clCreateKernel(program, opencl::stage::kernel_names[i], &st));
+                if (st == CL_INVALID_KERNEL_NAME) continue;
+                opencl::check(st, opencl::stage::kernel_names[i]);
+                kernels_[static_cast<std::size_t>(i)] = std::move(k);
             }
         }
 
@@ -645,17 +584,14 @@ struct OpenCLBackend {
             for (Slot& s : slots_) {
                 if constexpr (P::has_colour) s.colour.create(c, upload_.get(), n * bytes_per_pixel(P::colour_layout::format), true);
                 if constexpr (P::has_depth) s.depth.create(c, upload_.get(), nd * bytes_per_pixel(P::depth_layout::format), true);
-                if (P::has_colour) {
-                    s.colour_mask.create(c, download_.get(), n, false);
-                    s.colour_margin.create(c, download_.get(), n * sizeof(float), false);
-                    s.colour_chroma.create(c, download_.get(), n * sizeof(float), false);
-                    s.colour_hue.create(c, download_.get(), n * sizeof(float), false);
+                // Registration's planes come with the Registration (prepare()).
+                for (int k = 0; k < plane::count; ++k) {
+                    const PlaneSource source = plane::source(k);
+                    if (!has_plane<P>(source, false) || (source == PlaneSource::fusion && !P::fuses)) continue;
+                    s.out[static_cast<std::size_t>(k)].create(c, download_.get(),
+                                                              (source == PlaneSource::depth ? nd : n) * plane::element_bytes[k],
+                                                              false);
                 }
-                if (P::depth_mixture) {
-                    s.depth_mask.create(c, download_.get(), nd, false);
-                    s.depth_margin.create(c, download_.get(), nd * sizeof(float), false);
-                }
-                if (P::fuses) s.fused_mask.create(c, download_.get(), n, false);
             }
             opencl::check(clFinish(compute_.get()), "clFinish");
         }
@@ -682,9 +618,7 @@ struct OpenCLBackend {
         int lanes_ = 1;
         std::shared_ptr<opencl::Context> ctx_;
         std::string build_options_;
-        opencl::detail::Kernel colour_kernel_, depth_kernel_, fuse_kernel_;
-        opencl::detail::Kernel fuse_registered_kernel_, count_kernel_, scatter_kernel_, claim_kernel_, resolve_kernel_,
-            resolve_depth_kernel_, sample_kernel_, row_range_kernel_, nearest_kernel_;
+        std::array<opencl::detail::Kernel, opencl::stage::count> kernels_;  ///< by stage_list.h's order; empty where absent
         RegBuffers reg_;
         opencl::detail::Queue upload_, compute_, download_;
         MixtureBuffers colour_, depth_;
@@ -701,14 +635,4 @@ struct OpenCLBackend {
     };
 };
 
-namespace opencl {
-
-/// The overlapped front end: Segmenter's submit() / receive() on this
-/// backend (segmenter.hpp). Results come back in submission order, each equal
-/// to what apply() on any backend gives for that frame; at most
-/// pipeline_depth frames are in flight.
-template <class P>
-using PipelinedSegmenter = Segmenter<P, OpenCLBackend>;
-
-}  // namespace opencl
 }  // namespace rgbdgmm

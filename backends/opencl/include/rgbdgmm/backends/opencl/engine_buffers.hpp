@@ -23,6 +23,9 @@ namespace rgbdgmm {
 namespace opencl {
 namespace detail {
 
+/// n rounded up to a multiple of m.
+inline std::size_t round_up(std::size_t n, std::size_t m) { return (n + m - 1) / m * m; }
+
 /// Blocking copy of the device array `m` into `v` (v.size() elements) on
 /// `q`, after what is enqueued there.
 template <class T>
@@ -66,47 +69,37 @@ struct MixtureBuffers {
 /// order its commands across the upload, compute and download queues.
 struct Slot {
     Staged colour, depth;
-    Staged colour_mask, colour_margin, colour_chroma, colour_hue, depth_mask, depth_margin, fused_mask;
-    /// Foreground order: the registered planes (colour grid).
-    Staged registered_mm, registered_mask, registered_margin;
+    /// Each Result plane's device buffer and download staging, by
+    /// plane::Index (frame.hpp's plane table); empty where the engine has none.
+    std::array<Staged, plane::count> out;
     Event ev_up_colour, ev_up_depth, ev_compute, ev_download;
     bool registered = false;  ///< this frame downloads the registered planes
     /// A synchronous frame's Result: the downloads go straight into its
     /// planes instead of through the staging (one copy less); null otherwise.
     Result* direct = nullptr;
 
-    std::array<Staged*, 10> outputs()  // an array: download() asks for it every frame
+    cl_mem device(plane::Index k) const { return out[static_cast<std::size_t>(k)].device.get(); }
+    /// The planes of `r` that `out` downloads into, with their sizes in bytes.
+    static std::array<std::pair<void*, std::size_t>, plane::count> planes_of(Result& r)
     {
-        return {&colour_mask, &colour_margin,  &colour_chroma,   &colour_hue,       &depth_mask,
-                &depth_margin, &fused_mask,    &registered_mm,   &registered_mask, &registered_margin};
-    }
-    /// The planes of `r` that outputs() download into, in the same order, with their sizes in bytes.
-    static std::array<std::pair<void*, std::size_t>, 10> planes_of(Result& r)
-    {
-        auto plane = [](auto& p) { return std::pair<void*, std::size_t>(p.data.data(), p.data.size() * sizeof(p.data[0])); };
-        return {plane(r.colour_mask),   plane(r.colour_margin), plane(r.colour_chroma),         plane(r.colour_hue),
-                plane(r.depth_mask),    plane(r.depth_margin),  plane(r.fused_mask),            plane(r.registered_depth_mm),
-                plane(r.registered_depth_mask), plane(r.registered_depth_margin)};
-    }
-    /// The margins, the colour evidence and the registered depth: the
-    /// outputs that are not masks.
-    bool is_float_plane(const Staged* o) const
-    {
-        return o == &colour_margin || o == &colour_chroma || o == &colour_hue || o == &depth_margin ||
-               o == &registered_mm || o == &registered_margin;
+        std::array<std::pair<void*, std::size_t>, plane::count> p{};
+        for_each_plane(r, [&](int k, PlaneSource, auto& plane) {
+            p[static_cast<std::size_t>(k)] = {plane.data.data(), plane.data.size() * sizeof(plane.data[0])};
+        });
+        return p;
     }
     /// The depth planes fusion reads: the registered ones in the foreground order.
-    cl_mem fusion_depth_mask() const { return registered ? registered_mask.device.get() : depth_mask.device.get(); }
+    cl_mem fusion_depth_mask() const { return device(registered ? plane::registered_depth_mask : plane::depth_mask); }
     cl_mem fusion_depth_margin() const
     {
-        return registered ? registered_margin.device.get() : depth_margin.device.get();
+        return device(registered ? plane::registered_depth_margin : plane::depth_margin);
     }
     /// Unmaps every staging buffer (the engine's queues are idle).
     void release()
     {
         colour.release();
         depth.release();
-        for (Staged* o : outputs()) o->release();
+        for (Staged& o : out) o.release();
     }
 };
 
@@ -119,6 +112,41 @@ struct RegBuffers {
     Mem zkey, winner, registered_mm, registered_depth;  // colour grid (zkey, winner: banded, the spare slots too)
     Mem row_first, row_end;                             // per depth row (banded)
     int band_rows = 1, bands = 1;                       // banded: colour rows per band, bands
+
+    /// The buffers for `reg`, its table uploaded on `q` (blocking); banded:
+    /// the nearest samples by bands; depth_bytes: the policy's bytes per
+    /// depth pixel.
+    void create(cl_context c, cl_command_queue q, const Registration& reg, bool banded, std::size_t depth_bytes)
+    {
+        const std::size_t nd = reg.depth_pixels();
+        const std::size_t nc = reg.colour_pixels();
+        depth_pixels = nd;
+        colour_pixels = nc;
+        depth_global = round_up(nd, 64);
+        colour_global = round_up(nc, 64);
+        auto upload = [&](Mem& m, const std::vector<float>& v) {
+            m = make_buffer(c, CL_MEM_READ_ONLY, v.size() * sizeof(float));
+            check(clEnqueueWriteBuffer(q, m.get(), CL_TRUE, 0, v.size() * sizeof(float), v.data(), 0, nullptr, nullptr),
+                  "clEnqueueWriteBuffer(registration table)");
+        };
+        upload(dir_x, reg.dir_x());
+        upload(dir_y, reg.dir_y());
+        upload(dir_z, reg.dir_z());
+        mm = make_buffer(c, CL_MEM_READ_WRITE, nd * sizeof(float));
+        target = make_buffer(c, CL_MEM_READ_WRITE, nd * sizeof(cl_uint));
+        zbits = make_buffer(c, CL_MEM_READ_WRITE, nd * sizeof(cl_uint));
+        // Banded: about 64 bands (a few per thread on the CPUs that run
+        // them), each with its spare slot past the image.
+        band_rows = (reg.colour_height() + 63) / 64;
+        bands = (reg.colour_height() + band_rows - 1) / band_rows;
+        const std::size_t slots = nc + (banded ? RGBDGMM_REG_SPARE_STRIDE * static_cast<std::size_t>(bands) : 0);
+        zkey = make_buffer(c, CL_MEM_READ_WRITE, slots * sizeof(cl_uint));
+        winner = make_buffer(c, CL_MEM_READ_WRITE, slots * sizeof(cl_uint));
+        row_first = make_buffer(c, CL_MEM_READ_WRITE, static_cast<std::size_t>(reg.depth_height()) * sizeof(cl_uint));
+        row_end = make_buffer(c, CL_MEM_READ_WRITE, static_cast<std::size_t>(reg.depth_height()) * sizeof(cl_uint));
+        registered_mm = make_buffer(c, CL_MEM_READ_WRITE, nc * sizeof(float));
+        registered_depth = make_buffer(c, CL_MEM_READ_WRITE, nc * depth_bytes);
+    }
 };
 
 }  // namespace detail
