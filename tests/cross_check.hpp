@@ -190,22 +190,15 @@ inline Calibration kinect_v1_scaled(int width, int height)
     return c;
 }
 
-/// Result planes for a policy, allocated as the front end does.
+/// Result planes for a policy, allocated as the front end does (depth on
+/// the colour grid).
 template <class P>
 Result make_result(int w, int h)
 {
     Result r;
-    if constexpr (P::has_colour) {
-        r.colour_mask = Plane<std::uint8_t>(w, h);
-        r.colour_margin = Plane<float>(w, h);
-        r.colour_chroma = Plane<float>(w, h);
-        r.colour_hue = Plane<float>(w, h);
-    }
-    if constexpr (P::depth_mixture) {
-        r.depth_mask = Plane<std::uint8_t>(w, h);
-        r.depth_margin = Plane<float>(w, h);
-    }
-    r.fused_mask = Plane<std::uint8_t>(w, h);
+    for_each_plane(r, [&](int, PlaneSource source, auto& plane) {
+        if (has_plane<P>(source, false)) plane = std::decay_t<decltype(plane)>(w, h);
+    });
     return r;
 }
 
@@ -442,25 +435,15 @@ struct is_plane : std::false_type {};
 template <class T>
 struct is_plane<Plane<T>> : std::true_type {};
 
-/// The member's name where it is one of these, else its position: the
-/// report stays readable without a list to keep in step with Result.
+/// The member's name where it is a plane of the table (frame.hpp), else
+/// its position.
 inline std::string member_name(const Result& r, const void* member, std::size_t index)
 {
-    const std::pair<const void*, const char*> known[] = {
-        {&r.colour_mask, "colour_mask"},
-        {&r.depth_mask, "depth_mask"},
-        {&r.fused_mask, "fused_mask"},
-        {&r.colour_margin, "colour_margin"},
-        {&r.colour_chroma, "colour_chroma"},
-        {&r.colour_hue, "colour_hue"},
-        {&r.depth_margin, "depth_margin"},
-        {&r.registered_depth_mask, "registered_depth_mask"},
-        {&r.registered_depth_margin, "registered_depth_margin"},
-        {&r.registered_depth_mm, "registered_depth_mm"},
-    };
-    for (const auto& k : known)
-        if (k.first == member) return k.second;
-    return "Result member " + std::to_string(index);
+    std::string found;
+    for_each_plane(r, [&](int k, PlaneSource, const auto& plane) {
+        if (&plane == member) found = plane::name(k);
+    });
+    return found.empty() ? "Result member " + std::to_string(index) : found;
 }
 
 template <class Tuple, std::size_t... I>

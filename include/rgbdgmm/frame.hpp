@@ -170,6 +170,14 @@ inline constexpr std::size_t element_bytes[count] = {RGBDGMM_PLANE_GROUPS(RGBDGM
 #undef RGBDGMM_PLANE_BYTES
 /// Masks are bytes; margins, colour evidence and depth are floats.
 constexpr bool is_mask(int k) { return element_bytes[k] == 1; }
+
+#define RGBDGMM_PLANE_NAME(type, name) #name,
+#define RGBDGMM_GROUP_NAMES(group, source) group(RGBDGMM_PLANE_NAME, RGBDGMM_PLANE_TYPE)
+inline constexpr const char* names[count] = {RGBDGMM_PLANE_GROUPS(RGBDGMM_GROUP_NAMES)};
+#undef RGBDGMM_GROUP_NAMES
+#undef RGBDGMM_PLANE_NAME
+/// Plane k's name, as Result spells its member.
+constexpr const char* name(int k) { return names[k]; }
 }  // namespace plane
 
 struct Result {

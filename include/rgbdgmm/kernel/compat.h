@@ -108,8 +108,8 @@ typedef std::uint16_t rgbdgmm_u16;
 
 #ifndef __OPENCL_C_VERSION__
 /* Host code whose types or loops depend on the lane count sits in an inline
- * namespace of this name (rgbdgmm::lanes16, ...): the scalar stage functions
- * and every engine that runs them, and with the backend tags every template
+ * namespace of this name (rgbdgmm::lanes16, ...): the host's stage functions
+ * (host/rows.hpp) and every engine that runs them, and with the backend tags every template
  * instantiated on them (Segmenter, StreamBatch, AnySegmenterOf), and the
  * OpenCV subtractors, which make their models on them. So
  * translation units compiled for different targets (hence lane counts) can

@@ -301,7 +301,8 @@ struct OpenCLBackend {
                 opencl::detail::Staged& o = s.out[static_cast<std::size_t>(k)];
                 if (o.bytes == 0 || !downloads(s, k)) continue;
                 if (s.direct && direct[static_cast<std::size_t>(k)].second != o.bytes)
-                    throw std::logic_error("rgbdgmm: OpenCLBackend: a Result plane of another size than the engine's");
+                    throw std::logic_error(std::string("rgbdgmm: OpenCLBackend: Result::") + plane::name(k) +
+                                           " has another size than the engine's");
                 cl_event e = nullptr;
                 opencl::check(clEnqueueReadBuffer(download_.get(), o.device.get(), CL_FALSE, 0, o.bytes,
                                                   s.direct ? direct[static_cast<std::size_t>(k)].first : o.host, 1,
