@@ -39,7 +39,7 @@
 namespace {
 
 using List1Policy = rgbdgmm::Policy<rgbdgmm::Mixtures<5>, rgbdgmm::ColourBgr8, rgbdgmm::Depth16, rgbdgmm::Hysteresis<3>>;
-using VetoPolicy = rgbdgmm::Policy<rgbdgmm::Mixtures<5>, rgbdgmm::ColourBgr8, rgbdgmm::Depth16, rgbdgmm::DepthVeto>;
+using VetoPolicy = rgbdgmm::Policy<rgbdgmm::Mixtures<5>, rgbdgmm::ColourBgr8, rgbdgmm::Depth16, rgbdgmm::VetoFusion>;
 using MarginPolicy = rgbdgmm::Policy<rgbdgmm::Mixtures<5>, rgbdgmm::ColourBgr8, rgbdgmm::Depth16, rgbdgmm::MarginFusion>;
 using ChromaPolicy = rgbdgmm::Policy<rgbdgmm::Mixtures<5>, rgbdgmm::ColourBgr8, rgbdgmm::Depth16, rgbdgmm::ChromaFusion>;
 using AugmentedPolicy = rgbdgmm::Policy<rgbdgmm::Mixtures<5>, rgbdgmm::AugmentedBgrd, rgbdgmm::Depth16>;

@@ -188,6 +188,13 @@ endif()
 add_test(NAME lane_widths COMMAND ${CMAKE_COMMAND} "-DPROGRAMS=${lane_digests}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/compile/same_output.cmake)
 
+# tests/digests/run.sh's scenes (digests of whole runs before and after a
+# change that must keep every byte).
+if(TARGET rgbdgmm::opencv)
+    add_executable(digest_scenes digests/write_scenes.cpp)
+    target_link_libraries(digest_scenes PRIVATE rgbdgmm::opencv)
+endif()
+
 # The lane ABI (kernel/compat.h's lane namespace): lane_abi/side.cpp built one
 # lane wide for the x86-64 baseline and with this CPU's own lanes
 # (-march=native), linked into one program, each side giving the reference

@@ -154,7 +154,7 @@ namespace {
 /// cross-check must tell them apart.
 struct MarginOnHostVetoOnDevice : MarginFusion {
     static constexpr const char* name = "margin_vs_veto";
-    static std::string kernel_source() { return DepthVeto::kernel_source(); }
+    static std::string kernel_source() { return VetoFusion::kernel_source(); }
 };
 
 }  // namespace

@@ -95,12 +95,12 @@ void check_shared_rules()
 
 }  // namespace
 
-TEST_CASE("DepthVeto: depth decides where sure, colour elsewhere")
+TEST_CASE("VetoFusion: depth decides where sure, colour elsewhere")
 {
-    check_shared_rules<rgbdgmm::DepthVeto>();
+    check_shared_rules<rgbdgmm::VetoFusion>();
     // Any colour foreground counts where depth has no reading.
-    CHECK(fuse_once<rgbdgmm::DepthVeto>(no_reading(1, 1.0f)) == 1);
-    CHECK(fuse_once<rgbdgmm::DepthVeto>(no_reading(1, 3.9f)) == 1);
+    CHECK(fuse_once<rgbdgmm::VetoFusion>(no_reading(1, 1.0f)) == 1);
+    CHECK(fuse_once<rgbdgmm::VetoFusion>(no_reading(1, 3.9f)) == 1);
 }
 
 TEST_CASE("MarginFusion: without a depth reading only a strong colour claim counts")
@@ -205,7 +205,7 @@ TEST_CASE("Fusion rules keep the per-pixel state within its stored range")
                 for (const rgbdgmm_fusion_state& start : starts) {
                     const rgbdgmm_fusion_input in = dm < 0.0f ? no_reading(colour, cm) : seen(colour, cm, dm);
                     rgbdgmm_fusion_state a = start, b = start;
-                    const int va = rgbdgmm::DepthVeto::fuse(&in, &a);
+                    const int va = rgbdgmm::VetoFusion::fuse(&in, &a);
                     const int vb = rgbdgmm::MarginFusion::fuse(&in, &b);
                     for (const rgbdgmm_fusion_state* s : {&a, &b}) {
                         CHECK(s->counter >= -128);
@@ -230,7 +230,7 @@ TEST_CASE("Fusion rules keep the per-pixel state within its stored range")
 
 TEST_CASE("Fusion rules give OpenCL their own definition and exact thresholds")
 {
-    const std::string veto = rgbdgmm::DepthVeto::kernel_source();
+    const std::string veto = rgbdgmm::VetoFusion::kernel_source();
     const std::string margin = rgbdgmm::MarginFusion::kernel_source();
     const std::string list1 = rgbdgmm::Hysteresis<5>::kernel_source();
     for (const std::string* s : {&veto, &margin, &list1}) {
@@ -248,7 +248,7 @@ TEST_CASE("Fusion rules give OpenCL their own definition and exact thresholds")
     CHECK(list1.find("const int K = 5;\n    return rgbdgmm_fuse_list1(in, state, K);") != std::string::npos);
     CHECK(rgbdgmm::MarginFusion::depth_veto == 0.5f);
     CHECK(rgbdgmm::MarginFusion::colour_alone == 4.0f);
-    CHECK(std::string(rgbdgmm::DepthVeto::name) == "veto");
+    CHECK(std::string(rgbdgmm::VetoFusion::name) == "veto");
     CHECK(std::string(rgbdgmm::MarginFusion::name) == "margin");
 }
 

@@ -319,7 +319,7 @@ TEST_CASE("fusion rules declare their counter range; a state from another policy
 {
     CHECK(fusion_counter_limit<Hysteresis<5>>::value == 5);
     CHECK(fusion_counter_limit<MarginFusion>::value == 0);
-    CHECK(fusion_counter_limit<DepthVeto>::value == 0);
+    CHECK(fusion_counter_limit<VetoFusion>::value == 0);
     CHECK(fusion_counter_limit<NoLimit>::value == 127);
 
     using PM = Policy<Mixtures<3>, ColourBgr8, Depth16, MarginFusion>;
@@ -358,7 +358,7 @@ TEST_CASE("states every policy learns pass the checks that refuse impossible one
     };
     check(learned<Policy<Mixtures<1>, ColourBgr8, Depth16>>(80).state(), 3);
     check(learned<P3>(80).state(), 3);
-    check(learned<Policy<Mixtures<8>, ColourBgr8, DepthMetres32, DepthVeto>>(80).state(), 0);
+    check(learned<Policy<Mixtures<8>, ColourBgr8, DepthMetres32, VetoFusion>>(80).state(), 0);
     check(learned<Policy<Mixtures<5>, AugmentedBgrd, Depth16>>(80).state(), 0);
     check(learned<Policy<Mixtures<5>, NoColour, Depth16>>(80).state(), 0);
     check(learned<Policy<Mixtures<5>, ColourBgr8, NoDepth>>(80).state(), 0);

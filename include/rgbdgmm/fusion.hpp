@@ -1,15 +1,15 @@
-// rgbdgmm/fusion.hpp - fusion rules beyond List 1, as policy types.
+// rgbdgmm/fusion.hpp - the built-in fusion rules, as policy types.
 //
 //   using P = rgbdgmm::Policy<rgbdgmm::Mixtures<5>, rgbdgmm::ColourBgr8,
 //                             rgbdgmm::Depth16, rgbdgmm::MarginFusion>;
 //
-// Each is written as any user's rule is (policy.hpp): a static `name`, its
+// Each is written as any user's rule is (fusion_rule.hpp): a static `name`, its
 // traits, and its decision written once with RGBDGMM_FUSION_RULE
 // (fusion_rule.hpp), which gives every backend the same rule - `fuse` for
 // the CPU backends, `kernel_source()` for OpenCL - with the thresholds of
 // each instantiation.
 //
-//   DepthVeto     ("veto")   MarginRule with colour alone counting fully
+//   VetoFusion     ("veto")   MarginRule with colour alone counting fully
 //                            where depth has no reading.
 //   MarginFusion  ("margin") the same, but without a depth reading colour must
 //                            claim foreground with margin >= 4 (twice its
@@ -22,9 +22,18 @@
 
 #include "fusion_rule.hpp"
 #include "kernel/fusion.h"
-#include "policy.hpp"
 
 namespace rgbdgmm {
+
+/// List 1 of the paper with hysteresis length K (the paper uses 3).
+template <int K>
+struct Hysteresis {
+    static_assert(K >= 1 && K <= 127, "rgbdgmm::Hysteresis<K>: K must be between 1 and 127 (the counter is 8-bit)");
+    static constexpr int counter_limit = K;
+    static constexpr bool uses_frame_context = false;
+    static constexpr const char* name = "list1";
+    RGBDGMM_FUSION_RULE((K), return rgbdgmm_fuse_list1(in, state, K);)
+};
 
 /// Fusion by the mixtures' margins: depth speaks where it is sure, colour
 /// everywhere else.
@@ -87,11 +96,11 @@ struct MarginRule {
 };
 
 /// Depth decides where it is sure either way, colour elsewhere.
-struct DepthVeto : MarginRule<16, 8, 0> {
+struct VetoFusion : MarginRule<16, 8, 0> {
     static constexpr const char* name = "veto";
 };
 
-/// DepthVeto, and without a depth reading only a strong colour claim counts.
+/// VetoFusion, and without a depth reading only a strong colour claim counts.
 struct MarginFusion : MarginRule<16, 8, 64> {
     static constexpr const char* name = "margin";
 };

@@ -24,7 +24,7 @@ struct FusionRuleList {
 
 /// List 1 of the paper and the rules of fusion.hpp.
 using BuiltInFusionRules = FusionRuleList<Hysteresis<3>,  // "list1"
-                                          DepthVeto,      // "veto"
+                                          VetoFusion,      // "veto"
                                           MarginFusion,   // "margin"
                                           ChromaFusion>;  // "chroma"
 

@@ -14,8 +14,16 @@
 //       )
 //   };
 //
-// Written inside a class, the macro gives it the two members a rule needs
-// (policy.hpp), both from the one body:
+// A rule is a type with a static `name` (what reports and the tool call it),
+// `static int fuse(const rgbdgmm_fusion_input*, rgbdgmm_fusion_state*)` for
+// the CPU backends and `static std::string kernel_source()` for those that
+// compile rules from source: kernel-dialect text, compiled after the whole
+// program (the kernel headers, whose functions it may call), defining
+// RGBDGMM_FUSE(in, state) to give the fused output, 0 or 1, exactly as
+// `fuse` does (its text is part of the OpenCL program's cache key);
+// kernel/fusion.h says what a rule is given. Two traits, both optional,
+// below: counter_limit and uses_frame_context. Written inside a class, the
+// macro gives it the two members from one body:
 //   static int fuse(const rgbdgmm_fusion_input* in, rgbdgmm_fusion_state* state)
 //       the body as C++, which the scalar and threaded backends call;
 //   static std::string kernel_source()
@@ -40,8 +48,7 @@
 // compiler expands from the same headers), and contain commas and comments,
 // but no preprocessor directives, no macros of its own, and no names of the
 // class beyond the listed constants: the kernel text has no class.
-// The name and the traits (counter_limit, uses_frame_context: policy.hpp)
-// are ordinary members beside the macro.
+// The name and the traits are ordinary members beside the macro.
 #pragma once
 
 #include <array>
@@ -189,4 +196,23 @@ std::string fusion_rule_text(const char* constant_list, const std::array<FusionC
 }
 
 }  // namespace detail
+
+/// The range [-value, value] a rule's counter stays in: its `counter_limit`,
+/// or the whole int8 range for a rule that does not declare one.
+template <class Rule, class = void>
+struct fusion_counter_limit : std::integral_constant<int, 127> {};
+template <class Rule>
+struct fusion_counter_limit<Rule, std::void_t<decltype(Rule::counter_limit)>>
+    : std::integral_constant<int, Rule::counter_limit> {};
+
+/// Whether a rule reads the frame context (rgbdgmm_fusion_input's
+/// colour_only_share): its `uses_frame_context`, or true for a rule that
+/// does not say. Backends count the frame only for rules that read it; the
+/// others see a share of 0.
+template <class Rule, class = void>
+struct fusion_uses_frame_context : std::true_type {};
+template <class Rule>
+struct fusion_uses_frame_context<Rule, std::void_t<decltype(Rule::uses_frame_context)>>
+    : std::bool_constant<Rule::uses_frame_context> {};
+
 }  // namespace rgbdgmm

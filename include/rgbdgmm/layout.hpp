@@ -7,14 +7,15 @@
 //   kind = LayoutKind::colour, name (recorded in saved states), element (one
 //   stored value), format (PixelFormat: checks frames, sizes staging),
 //   channels (observations per pixel, 3 or 1), augmented (false),
-//   load(row, x, obs) on the host and kernel_element / kernel_load, the same
-//   loader's OpenCL C element type and function (kernel/pixel.h), and
+//   load(row, x, obs) on the host and kernel_load, the same loader's name in
+//   kernel/pixel.h for a device backend to compile, and
 //   encode_bgr8(bgr, px): a blue-green-red pixel written in this layout (for
 //   scenes and tests that render B,G,R).
 // A depth layout has
 //   kind = LayoutKind::depth, name, element, format, to_mm(v, &mm) (returns 0
 //   where there is no reading), from_mm(mm) (registered depth back into the
-//   layout) and kernel_element / kernel_to_mm / kernel_from_mm.
+//   layout) and kernel_to_mm / kernel_from_mm. No layout spells a device
+//   language's types: a device backend names `element` itself.
 // NoColour and NoDepth are a policy's missing stream.
 //
 // The loaders observe colour in B,G,R order (grey alone for Gray8), so the
@@ -33,15 +34,14 @@ namespace rgbdgmm {
 enum class LayoutKind { colour, depth, none };
 
 /// A colour layout's loader, once for both languages: the host function and
-/// its name and element type in OpenCL C.
-#define RGBDGMM_COLOUR_LOADER(kernel_type, loader)                              \
-    static constexpr const char* kernel_element = #kernel_type;                 \
+/// its name, which a device backend compiles (kernel/pixel.h); a device
+/// backend spells the element type in its own language.
+#define RGBDGMM_COLOUR_LOADER(loader)                                           \
     static constexpr const char* kernel_load = #loader;                         \
     static void load(const element* row, int x, float* obs) { loader(row, x, obs); }
 
 /// A depth layout's conversions, likewise.
-#define RGBDGMM_DEPTH_CONVERSIONS(kernel_type, to_mm_fn, from_mm_fn)            \
-    static constexpr const char* kernel_element = #kernel_type;                 \
+#define RGBDGMM_DEPTH_CONVERSIONS(to_mm_fn, from_mm_fn)                        \
     static constexpr const char* kernel_to_mm = #to_mm_fn;                      \
     static constexpr const char* kernel_from_mm = #from_mm_fn;                  \
     static int to_mm(element v, float* mm) { return to_mm_fn(v, mm); }          \
@@ -55,7 +55,7 @@ struct ColourBgr8 {
     static constexpr PixelFormat format{"bgr8", "8-bit BGR (3 channels)", 3, 1};
     static constexpr int channels = 3;
     static constexpr bool augmented = false;
-    RGBDGMM_COLOUR_LOADER(uchar, rgbdgmm_load_bgr8)
+    RGBDGMM_COLOUR_LOADER(rgbdgmm_load_bgr8)
     static void encode_bgr8(const std::uint8_t* bgr, element* px)
     {
         for (int c = 0; c < 3; ++c) px[c] = bgr[c];
@@ -70,7 +70,7 @@ struct ColourRgb8 {
     static constexpr PixelFormat format{"rgb8", "8-bit RGB (3 channels)", 3, 1};
     static constexpr int channels = 3;
     static constexpr bool augmented = false;
-    RGBDGMM_COLOUR_LOADER(uchar, rgbdgmm_load_rgb8)
+    RGBDGMM_COLOUR_LOADER(rgbdgmm_load_rgb8)
     static void encode_bgr8(const std::uint8_t* bgr, element* px)
     {
         for (int c = 0; c < 3; ++c) px[c] = bgr[2 - c];
@@ -86,7 +86,7 @@ struct ColourBgra8 {
     static constexpr PixelFormat format{"bgra8", "8-bit BGRA (4 channels, the 4th ignored)", 4, 1};
     static constexpr int channels = 3;
     static constexpr bool augmented = false;
-    RGBDGMM_COLOUR_LOADER(uchar, rgbdgmm_load_bgra8)
+    RGBDGMM_COLOUR_LOADER(rgbdgmm_load_bgra8)
     static void encode_bgr8(const std::uint8_t* bgr, element* px)
     {
         for (int c = 0; c < 3; ++c) px[c] = bgr[c];
@@ -103,7 +103,7 @@ struct ColourRgba8 {
     static constexpr PixelFormat format{"rgba8", "8-bit RGBA (4 channels, the 4th ignored)", 4, 1};
     static constexpr int channels = 3;
     static constexpr bool augmented = false;
-    RGBDGMM_COLOUR_LOADER(uchar, rgbdgmm_load_rgba8)
+    RGBDGMM_COLOUR_LOADER(rgbdgmm_load_rgba8)
     static void encode_bgr8(const std::uint8_t* bgr, element* px)
     {
         for (int c = 0; c < 3; ++c) px[c] = bgr[2 - c];
@@ -119,7 +119,7 @@ struct Gray8 {
     static constexpr PixelFormat format{"gray8", "8-bit grey (1 channel)", 1, 1};
     static constexpr int channels = 1;
     static constexpr bool augmented = false;
-    RGBDGMM_COLOUR_LOADER(uchar, rgbdgmm_load_gray8)
+    RGBDGMM_COLOUR_LOADER(rgbdgmm_load_gray8)
     /// ITU-R BT.601 luma in 14-bit fixed point, rounded (OpenCV's BGR2GRAY weights).
     static void encode_bgr8(const std::uint8_t* bgr, element* px)
     {
@@ -147,7 +147,7 @@ struct Depth16 {
     static constexpr const char* name = "Depth16";
     using element = std::uint16_t;
     static constexpr PixelFormat format{"depth16", "16-bit depth in millimetres (1 channel)", 2, 2};
-    RGBDGMM_DEPTH_CONVERSIONS(ushort, rgbdgmm_depth16_to_mm, rgbdgmm_depth16_from_mm)
+    RGBDGMM_DEPTH_CONVERSIONS(rgbdgmm_depth16_to_mm, rgbdgmm_depth16_from_mm)
 };
 
 /// 32-bit float depth in metres (cv::Mat CV_32FC1), modelled in millimetres
@@ -159,7 +159,7 @@ struct DepthMetres32 {
     static constexpr const char* name = "DepthMetres32";
     using element = float;
     static constexpr PixelFormat format{"depth32f", "32-bit float depth in metres (1 channel)", 4, 4};
-    RGBDGMM_DEPTH_CONVERSIONS(float, rgbdgmm_depth_metres_to_mm, rgbdgmm_depth_metres_from_mm)
+    RGBDGMM_DEPTH_CONVERSIONS(rgbdgmm_depth_metres_to_mm, rgbdgmm_depth_metres_from_mm)
 };
 
 struct NoDepth {

@@ -10,29 +10,11 @@
 // alternative the paper compares against; it reads the depth stream given by
 // the depth layout) or NoColour; depth Depth16 (millimetres, 0 = no
 // reading), DepthMetres32 (float metres, 0/NaN = no reading) or NoDepth.
-// Fusion: Hysteresis<K> (List 1 of the paper), the rules of fusion.hpp, or
-// a rule of your own: a type with a static `name` (what reports and the
-// tool call it) whose decision RGBDGMM_FUSION_RULE (fusion_rule.hpp) writes
-// once, in the kernel dialect (kernel/compat.h), for every backend: it gives
-// the type `static int fuse(const rgbdgmm_fusion_input*,
-// rgbdgmm_fusion_state*)` for the CPU backends and `static std::string
-// kernel_source()` for those that compile rules from source (OpenCL); see
-// kernel/fusion.h for what a rule is given. Hysteresis<K> below is the
-// example, tests/user_rule/ one outside the library. Two traits, both
-// optional: `static constexpr int counter_limit`: the counter stays in
-// [-limit, limit], which a loaded state must respect (fusion_counter_limit
-// below; 127 when absent); and `static constexpr bool uses_frame_context =
-// false` when the rule never reads the frame context (colour_only_share),
-// which spares the backends a counting pass.
-//
-// What the macro gives kernel_source() (written by hand it would repeat the
-// decision): kernel-dialect text, compiled after the whole program
-// (backends/opencl/kernels/rgbdgmm.cl and the kernel headers it includes,
-// whose functions it may call), that defines RGBDGMM_FUSE(in, state) - a
-// function-like macro (or a function of that name) taking `const
-// rgbdgmm_fusion_input*` and `rgbdgmm_fusion_state*` (both in private
-// memory) and giving the fused output, 0 or 1, exactly as `fuse` does. Its
-// text is part of the OpenCL program's cache key.
+// Fusion: the rules of fusion.hpp - Hysteresis<K> (List 1 of the paper, the
+// default here: a C++ policy spells the paper's pipeline unless it names
+// another rule), VetoFusion, MarginFusion, ChromaFusion (the tool's and the
+// bindings' default, DefaultFusionRule in fusion_list.hpp) - or a rule of
+// your own: fusion_rule.hpp says what a rule is and how to write one.
 #pragma once
 
 #include <string>
@@ -40,6 +22,7 @@
 
 #include "config.hpp"
 #include "frame.hpp"
+#include "fusion.hpp"
 #include "fusion_rule.hpp"
 #include "layout.hpp"
 #include "kernel/fusion.h"
@@ -53,34 +36,6 @@ struct Mixtures {
     static_assert(M >= 1 && M <= RGBDGMM_MAX_MODES, "rgbdgmm::Mixtures<M>: M must be between 1 and 8");
     static constexpr int count = M;
 };
-
-/// List 1 of the paper with hysteresis length K (the paper uses 3).
-template <int K>
-struct Hysteresis {
-    static_assert(K >= 1 && K <= 127, "rgbdgmm::Hysteresis<K>: K must be between 1 and 127 (the counter is 8-bit)");
-    static constexpr int counter_limit = K;
-    static constexpr bool uses_frame_context = false;
-    static constexpr const char* name = "list1";
-    RGBDGMM_FUSION_RULE((K), return rgbdgmm_fuse_list1(in, state, K);)
-};
-
-/// The range [-value, value] a rule's counter stays in: its `counter_limit`,
-/// or the whole int8 range for a rule that does not declare one.
-template <class Rule, class = void>
-struct fusion_counter_limit : std::integral_constant<int, 127> {};
-template <class Rule>
-struct fusion_counter_limit<Rule, std::void_t<decltype(Rule::counter_limit)>>
-    : std::integral_constant<int, Rule::counter_limit> {};
-
-/// Whether a rule reads the frame context (rgbdgmm_fusion_input's
-/// colour_only_share): its `uses_frame_context`, or true for a rule that
-/// does not say. Backends count the frame only for rules that read it; the
-/// others see a share of 0.
-template <class Rule, class = void>
-struct fusion_uses_frame_context : std::true_type {};
-template <class Rule>
-struct fusion_uses_frame_context<Rule, std::void_t<decltype(Rule::uses_frame_context)>>
-    : std::bool_constant<Rule::uses_frame_context> {};
 
 namespace detail {
 template <class T>

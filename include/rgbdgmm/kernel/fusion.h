@@ -22,7 +22,7 @@ typedef struct rgbdgmm_fusion_input {
     float depth_margin;  /* depth mixture's margin; meaningless where depth_valid == 0 */
     float depth_mm;      /* the depth reading in millimetres; 0 where none */
     float colour_only_share; /* the whole frame's rgbdgmm_fusion_share, the same for every pixel
-                                (0 for a rule that declares uses_frame_context = false, policy.hpp) */
+                                (0 for a rule that declares uses_frame_context = false, fusion_rule.hpp) */
 } rgbdgmm_fusion_input;
 
 /* The frame context every rule is given: of the pixels with a depth
