@@ -100,6 +100,14 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
         "-DEXPECTED=Engine<P> has no clear(); expected `void clear()`"
         -P ${CMAKE_CURRENT_SOURCE_DIR}/compile/expect_error.cmake)
 endif()
+# OpenCL kernel arguments that differ from stage_list.h stop the build.
+if(TARGET rgbdgmm::opencl AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    add_test(NAME stage_args_refused COMMAND ${CMAKE_COMMAND}
+        -DCOMPILER=${CMAKE_CXX_COMPILER} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/compile/stage_args_mismatch.cpp
+        "-DINCLUDES=${PROJECT_SOURCE_DIR}/include;${PROJECT_SOURCE_DIR}/backends/opencl/include" -DFLAGS=
+        "-DEXPECTED=these kernel arguments differ from stage_list.h"
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/compile/expect_error.cmake)
+endif()
 rgbdgmm_add_test(registration test_registration.cpp)
 if(TARGET rgbdgmm::opencv)
     rgbdgmm_add_test(calibration_yaml test_calibration_yaml.cpp LIBS opencv)

@@ -48,10 +48,16 @@ struct Pixel {
         variance = s.variance;
         mean = s.mean;
         modes = s.modes_used[0];
-        *margin = b.margin[0];
-        chroma = b.chroma[0];
-        hue = b.hue[0];
-        return b.label[0];
+        float margins[RGBDGMM_LANES], chromas[RGBDGMM_LANES], hues[RGBDGMM_LANES];
+        int labels[RGBDGMM_LANES];
+        rgbdgmm_vstore(margins, b.margin);
+        rgbdgmm_vstore(chromas, b.chroma);
+        rgbdgmm_vstore(hues, b.hue);
+        rgbdgmm_vstore_i(labels, b.label);
+        *margin = margins[0];
+        chroma = chromas[0];
+        hue = hues[0];
+        return labels[0];
     }
 };
 

@@ -32,16 +32,17 @@ typedef struct rgbdgmm_mixture_planes {
 } rgbdgmm_mixture_planes;
 
 /* A batch's lanes, lane l being pixel first + l: observations and whether a
- * lane learns, in; its label, margin and colour evidence, out. Lanes not
+ * lane learns, in, filled lane by lane; its label, margin and colour
+ * evidence, out, as lane vectors (stored whole where the batch is). Lanes not
  * filled must be zero (a zero-initialised batch): they neither learn nor
  * change a byte. */
 typedef struct rgbdgmm_lane_batch {
     float x[RGBDGMM_MAX_CHANNELS][RGBDGMM_LANES];
     int learn[RGBDGMM_LANES]; /* -1: the lane updates its model; 0: it keeps it */
-    int label[RGBDGMM_LANES];
-    float margin[RGBDGMM_LANES];
-    float chroma[RGBDGMM_LANES];
-    float hue[RGBDGMM_LANES];
+    rgbdgmm_vi label;
+    rgbdgmm_vf margin;
+    rgbdgmm_vf chroma;
+    rgbdgmm_vf hue;
 } rgbdgmm_lane_batch;
 
 /* The colour and the depth stage's output planes (planes.h). */
@@ -80,31 +81,42 @@ RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_batch_update(const rgbdgmm_mixture_plane
                                                      rgbdgmm_mixture_params p, rgbdgmm_lane_batch* b)
 {
     const rgbdgmm_vi learn = rgbdgmm_vload_i(b->learn);
-    rgbdgmm_vi label = rgbdgmm_splati(RGBDGMM_LABEL_BACKGROUND);
-    rgbdgmm_vf margin = rgbdgmm_splatf(RGBDGMM_MARGIN_NO_READING);
-    rgbdgmm_vf chroma = rgbdgmm_splatf(0.0f);
-    rgbdgmm_vf hue = rgbdgmm_splatf(0.0f);
+    b->label = rgbdgmm_splati(RGBDGMM_LABEL_BACKGROUND);
+    b->margin = rgbdgmm_splatf(RGBDGMM_MARGIN_NO_READING);
+    b->chroma = rgbdgmm_splatf(0.0f);
+    b->hue = rgbdgmm_splatf(0.0f);
     if (rgbdgmm_any(learn)) {
         rgbdgmm_vf x[RGBDGMM_MAX_CHANNELS];
         for (int c = 0; c < channels; ++c) x[c] = rgbdgmm_vload(b->x[c]);
         rgbdgmm_mixture_update(m->weight, m->variance, m->mean, m->modes_used, first, m->plane, modes, channels, x, learn,
-                               p, &label, &margin, &chroma, &hue);
+                               p, &b->label, &b->margin, &b->chroma, &b->hue);
     }
-    rgbdgmm_vstore_i(b->label, label);
-    rgbdgmm_vstore(b->margin, margin);
-    rgbdgmm_vstore(b->chroma, chroma);
-    rgbdgmm_vstore(b->hue, hue);
 }
 
-/* Pixels first .. first + n - 1 of the colour stage's planes, from lanes 0 .. n - 1. */
+/* Pixels first .. first + n - 1 of the colour stage's planes, from lanes
+ * 0 .. n - 1: lane vectors stored whole for a whole batch, else (a host
+ * row's last pixels) lane by lane. */
 RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_colour_store(const rgbdgmm_colour_planes* o, int first, int n,
                                                      const rgbdgmm_lane_batch* b)
 {
+    if (n == RGBDGMM_LANES) {
+        rgbdgmm_vstore_u8(o->colour_mask + first, b->label);
+        rgbdgmm_vstore(o->colour_margin + first, b->margin);
+        rgbdgmm_vstore(o->colour_chroma + first, b->chroma);
+        rgbdgmm_vstore(o->colour_hue + first, b->hue);
+        return;
+    }
+    int label[RGBDGMM_LANES];
+    float margin[RGBDGMM_LANES], chroma[RGBDGMM_LANES], hue[RGBDGMM_LANES];
+    rgbdgmm_vstore_i(label, b->label);
+    rgbdgmm_vstore(margin, b->margin);
+    rgbdgmm_vstore(chroma, b->chroma);
+    rgbdgmm_vstore(hue, b->hue);
     for (int l = 0; l < n; ++l) {
-        o->colour_mask[first + l] = (rgbdgmm_u8)b->label[l];
-        o->colour_margin[first + l] = b->margin[l];
-        o->colour_chroma[first + l] = b->chroma[l];
-        o->colour_hue[first + l] = b->hue[l];
+        o->colour_mask[first + l] = (rgbdgmm_u8)label[l];
+        o->colour_margin[first + l] = margin[l];
+        o->colour_chroma[first + l] = chroma[l];
+        o->colour_hue[first + l] = hue[l];
     }
 }
 
@@ -113,10 +125,14 @@ RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_colour_store(const rgbdgmm_colour_planes
 RGBDGMM_INLINE RGBDGMM_HOT void rgbdgmm_depth_store(const rgbdgmm_depth_planes* o, int first, int n,
                                                     const rgbdgmm_lane_batch* b)
 {
+    int label[RGBDGMM_LANES];
+    float margin[RGBDGMM_LANES];
+    rgbdgmm_vstore_i(label, b->label);
+    rgbdgmm_vstore(margin, b->margin);
     for (int l = 0; l < n; ++l) {
         const int reading = b->learn[l] != 0;
-        o->depth_mask[first + l] = (rgbdgmm_u8)rgbdgmm_depth_label(reading, b->label[l]);
-        o->depth_margin[first + l] = rgbdgmm_depth_margin(reading, b->margin[l]);
+        o->depth_mask[first + l] = (rgbdgmm_u8)rgbdgmm_depth_label(reading, label[l]);
+        o->depth_margin[first + l] = rgbdgmm_depth_margin(reading, margin[l]);
     }
 }
 
