@@ -83,30 +83,29 @@ if(TARGET rgbdgmm::opencl)
     rgbdgmm_add_test(opencl_threads test_opencl_threads.cpp LIBS rgbdgmm::opencl)
 endif()
 
-# A translation unit built with fast-math must stop with config.hpp's #error.
+# refused_compile(<test> <source in compile/> <flags> <expected> <include dir>...):
+# a test that passes only if compiling the source fails with a message
+# containing <expected> (compile/expect_error.cmake).
+function(refused_compile test source flags expected)
+    add_test(NAME ${test} COMMAND ${CMAKE_COMMAND}
+        -DCOMPILER=${CMAKE_CXX_COMPILER} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/compile/${source}
+        "-DINCLUDES=${ARGN}" "-DFLAGS=${flags}" "-DEXPECTED=${expected}"
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/compile/expect_error.cmake)
+endfunction()
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-    add_test(NAME fast_math_refused COMMAND ${CMAKE_COMMAND}
-        -DCOMPILER=${CMAKE_CXX_COMPILER} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/compile/fast_math.cpp
-        "-DINCLUDES=${PROJECT_SOURCE_DIR}/include;${PROJECT_SOURCE_DIR}/backends/scalar/include;${EIGEN3_INCLUDE_DIR}"
-        -DFLAGS=-ffast-math "-DEXPECTED=rgbdgmm: this translation unit is compiled with -ffast-math"
-        -P ${CMAKE_CURRENT_SOURCE_DIR}/compile/expect_error.cmake)
-endif()
-# A backend breaking the engine contract (rgbdgmm/engine_contract.hpp) stops
-# the build with the message naming what is missing.
-if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-    add_test(NAME engine_contract_refused COMMAND ${CMAKE_COMMAND}
-        -DCOMPILER=${CMAKE_CXX_COMPILER} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/compile/engine_without_clear.cpp
-        "-DINCLUDES=${PROJECT_SOURCE_DIR}/include;${EIGEN3_INCLUDE_DIR}" -DFLAGS=
-        "-DEXPECTED=Engine<P> has no clear(); expected `void clear()`"
-        -P ${CMAKE_CURRENT_SOURCE_DIR}/compile/expect_error.cmake)
-endif()
-# OpenCL kernel arguments that differ from stage_list.h stop the build.
-if(TARGET rgbdgmm::opencl AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-    add_test(NAME stage_args_refused COMMAND ${CMAKE_COMMAND}
-        -DCOMPILER=${CMAKE_CXX_COMPILER} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/compile/stage_args_mismatch.cpp
-        "-DINCLUDES=${PROJECT_SOURCE_DIR}/include;${PROJECT_SOURCE_DIR}/backends/opencl/include" -DFLAGS=
-        "-DEXPECTED=these kernel arguments differ from stage_list.h"
-        -P ${CMAKE_CURRENT_SOURCE_DIR}/compile/expect_error.cmake)
+    # A translation unit built with fast-math must stop with config.hpp's #error.
+    refused_compile(fast_math_refused fast_math.cpp -ffast-math
+        "rgbdgmm: this translation unit is compiled with -ffast-math"
+        ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/backends/scalar/include ${EIGEN3_INCLUDE_DIR})
+    # A backend breaking the engine contract (rgbdgmm/engine_contract.hpp) stops
+    # the build with the message naming what is missing.
+    refused_compile(engine_contract_refused engine_without_clear.cpp ""
+        "Engine<P> has no clear(); expected `void clear()`" ${PROJECT_SOURCE_DIR}/include ${EIGEN3_INCLUDE_DIR})
+    # OpenCL kernel arguments that differ from stage_list.h stop the build.
+    if(TARGET rgbdgmm::opencl)
+        refused_compile(stage_args_refused stage_args_mismatch.cpp "" "these kernel arguments differ from stage_list.h"
+            ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/backends/opencl/include)
+    endif()
 endif()
 rgbdgmm_add_test(registration test_registration.cpp)
 if(TARGET rgbdgmm::opencv)
