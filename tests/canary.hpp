@@ -68,7 +68,7 @@ int canary_mismatches(const typename Backend::Options& options, float* first)
         for (int c = 0; c < 3; ++c) s.colour.mean[static_cast<std::size_t>(c) * w + p] = v.mean[c];
     }
     engine.set_state(s);
-    FrameParams fp = derive_frame_params(Params{}, 0.0, 1);
+    FrameParams fp = derive_frame_params(Params{}, 0.0, 1, false);
     fp.colour.var_threshold = 1.0f;
     fp.colour.var_threshold_gen = 1.0f;
     fp.colour.detect_shadows = 0;

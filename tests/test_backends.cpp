@@ -393,7 +393,7 @@ TEST_CASE("opencl: RGBDGMM_OPENCL_DEVICE picks by P:D, index or name, and says w
         Result got = make_result<P>(16, 7);
         Scene scene(16, 7);
         scene.render(3);
-        const FrameParams fp = derive_frame_params(Params{}, -1.0, 1);
+        const FrameParams fp = derive_frame_params(Params{}, -1.0, 1, false);
         ref.apply(scene.inputs<P>(), fp);
         on_named.process(scene.inputs<P>(), fp, got);
         std::string report;

@@ -184,7 +184,7 @@ Tally long_run(double rate)
         scene.render(n);
         const Result& r = run.apply(scene.inputs(), rate);
         // The constants the front end derived for this frame: the bounds to check.
-        const FrameParams fp = derive_frame_params(params, rate, static_cast<std::uint64_t>(n) + 1);
+        const FrameParams fp = derive_frame_params(params, rate, static_cast<std::uint64_t>(n) + 1, false);
         check_mixture(run.state().colour, fp.colour, n, "colour", t);
         check_mixture(run.state().depth, fp.depth, n, "depth", t);
         check_result(r, n, t);

@@ -203,6 +203,6 @@ TEST_CASE("registration: a backend refuses an identity registration it was never
     std::vector<std::uint16_t> mm(8 * 6, 1000);
     FrameInputs in{ImageView::bgr8(bgr.data(), 8, 6), ImageView::depth16(mm.data(), 8, 6)};
     Result r = make_result<Fused16>(8, 6);
-    const FrameParams fp = derive_frame_params(Params{}, -1.0, 1);
+    const FrameParams fp = derive_frame_params(Params{}, -1.0, 1, false);
     CHECK_THROWS_AS(engine.process_registered(in, fp, reg, r), std::invalid_argument);
 }

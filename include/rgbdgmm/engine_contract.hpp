@@ -14,6 +14,9 @@
 //   void process(const FrameInputs& in, const FrameParams& fp, Result& out);
 //     one frame, every stage, colour and depth on one grid; out's planes are
 //     allocated by the front end. Equal, byte for byte, to ScalarBackend.
+//     The last stage is the spatial one (kernel/spatial.h) where
+//     fp.spatial_radius > 0: fused_mask is then the vote over the per-pixel
+//     answer, within each stream's rows.
 //   const State& state() const;   (or State by value) the model after the last frame
 //   void set_state(const State& s);  continue from s (already checked by the front end)
 //   void clear();  forget the model: the next frame starts a new one
@@ -22,7 +25,7 @@
 // (FrameParams); an engine does the per-pixel arithmetic (kernel/*.h) only.
 //
 // Optional, detected below (the front end uses them where present):
-//   mixtures(in, fp, out) + fuse(in, out): the frame in two halves, so that the
+//   mixtures(in, fp, out) + fuse(in, fp, out): the frame in two halves, so that the
 //     host can register the depth foreground in between (foreground order).
 //   submit(in, fp), receive(out), in_flight(), full(), pipeline_depth():
 //     frames in flight (Segmenter::submit / receive).
@@ -80,6 +83,7 @@ template <class E, class = void>
 struct has_split_stages : std::false_type {};
 template <class E>
 struct has_split_stages<E, std::void_t<decltype(std::declval<E&>().fuse(std::declval<const FrameInputs&>(),
+                                                                         std::declval<const FrameParams&>(),
                                                                          std::declval<Result&>()))>>
     : std::true_type {};
 
@@ -199,7 +203,7 @@ constexpr bool check_engine_contract()
         static_assert(!detail::has_split_stages<E>::value || detail::has_mixtures<E>::value,
                       "rgbdgmm engine contract: Engine<P> has fuse() but no mixtures(); the split stages expect both, "
                       "`void mixtures(const FrameInputs&, const FrameParams&, Result&)` and "
-                      "`void fuse(const FrameInputs&, Result&)`");
+                      "`void fuse(const FrameInputs&, const FrameParams&, Result&)`");
         return tag && constructible && detail::has_process<E>::value && detail::has_state<E>::value &&
                detail::has_set_state<E>::value && detail::has_clear<E>::value;
     }

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "kernel/params.h"
+#include "kernel/spatial.h"
 
 namespace rgbdgmm {
 
@@ -70,7 +71,24 @@ struct Params {
     /// AugmentedBgrd: millimetres -> 4th channel; 255/8000 maps the Kinect's
     /// range onto one byte, like the paper's 4-byte pixels.
     double augmentedDepthScale = 255.0 / 8000.0;
+    /// The spatial-coherence stage (kernel/spatial.h) on the final mask: each
+    /// pixel takes the majority of its spatialWindow x spatialWindow
+    /// neighbourhood. 1 = off (each pixel decided alone, as MOG2); odd sizes
+    /// up to 15; 0 = the policy's default: rgbd_spatial_window where colour
+    /// and depth are fused, off where there is one mixture (so a colour
+    /// policy's masks equal MOG2's).
+    int spatialWindow = 0;
 };
+
+/// The window of the spatial stage for fused RGB-D results by default.
+inline constexpr int rgbd_spatial_window = 5;
+
+/// The spatial window `p` asks for, for a policy that fuses (`fuses`) or not.
+inline int spatial_window(const Params& p, bool fuses)
+{
+    if (p.spatialWindow != 0) return p.spatialWindow;
+    return fuses ? rgbd_spatial_window : 1;
+}
 
 /// Upper bounds of the accepted parameters: far beyond any real use, and low
 /// enough that no product the kernels form (Tb * var, sigma_z^2 at 65535 mm,
@@ -156,6 +174,8 @@ inline void validate(const Params& p)
     detail::require(!p.depth.detectShadows, "depth.detectShadows", "false (shadows are a colour notion)", 1.0);
     validate_learning_rate(p.learningRate);
     detail::require_float_in(p.augmentedDepthScale, 0.0, max_augmented_depth_scale, true, "augmentedDepthScale");
+    detail::require(p.spatialWindow == 0 || (p.spatialWindow % 2 == 1 && p.spatialWindow <= RGBDGMM_SPATIAL_MAX_WINDOW),
+                    "spatialWindow", "0 (the policy's default), 1 (off) or an odd size up to 15", p.spatialWindow);
 }
 
 /// Everything the per-pixel arithmetic reads for one frame.
@@ -163,6 +183,7 @@ struct FrameParams {
     rgbdgmm_mixture_params colour;
     rgbdgmm_mixture_params depth;
     float augmented_depth_scale;
+    int spatial_radius;  ///< the spatial stage's window is 2 r + 1 pixels wide; 0 = no stage
 };
 
 /// The learning rate of frame number `frame` (1 for the first frame since the
@@ -201,12 +222,14 @@ inline rgbdgmm_mixture_params derive(const MixtureParams& p, double learning_rat
     return k;
 }
 
-inline FrameParams derive_frame_params(const Params& p, double learning_rate, std::uint64_t frame)
+/// `fuses`: the policy fuses colour and depth (spatial_window's default).
+inline FrameParams derive_frame_params(const Params& p, double learning_rate, std::uint64_t frame, bool fuses)
 {
     FrameParams f{};
     f.colour = derive(p.colour, learning_rate, frame);
     f.depth = derive(p.depth, learning_rate, frame);
     f.augmented_depth_scale = static_cast<float>(p.augmentedDepthScale);
+    f.spatial_radius = spatial_window(p, fuses) / 2;
     return f;
 }
 

@@ -364,7 +364,7 @@ private:
         if constexpr (P::has_depth) check_view(in.depth, P::depth_layout::format, depth_width_, depth_height_, "depth");
         validate_learning_rate(learning_rate);
         if (learning_rate == 1.0) clear_model();  // MOG2: a rate of 1 restarts the model from this frame
-        return derive_frame_params(params_, learning_rate, frames_seen_ + 1);
+        return derive_frame_params(params_, learning_rate, frames_seen_ + 1, P::fuses);
     }
 
     std::uint64_t enqueue(const FrameInputs& in, double learning_rate)
@@ -410,7 +410,7 @@ private:
             registration_->run(depth_mm_.data(), result_.depth_mask.data.data(), result_.depth_margin.data.data(),
                                result_.registered_depth_mm.data.data(), result_.registered_depth_mask.data.data(),
                                result_.registered_depth_margin.data.data());
-            engine_.fuse(in, result_);
+            engine_.fuse(in, fp, result_);
         }
     }
 

@@ -8,6 +8,7 @@
 
 #include "rgbdgmm/kernel/stages.h"
 #include "rgbdgmm/kernel/registration.h"
+#include "rgbdgmm/kernel/spatial.h"
 #include "rgbdgmm/backends/opencl/stage_list.h"
 
 #define RGBDGMM_G(t) __global t*
@@ -143,3 +144,11 @@ RGBDGMM_KERNEL(fuse_stage, RGBDGMM_FUSE_STAGE)
     rgbdgmm_fusion_store(&f, pixel, &state, rgbdgmm_fuse_by_rule(&in, &state));
 }
 #endif
+
+/* Band b % per_stream of stream b / per_stream, with row b of the scratch. */
+RGBDGMM_KERNEL(spatial_stage, RGBDGMM_SPATIAL_STAGE)
+{
+    const int b = RGBDGMM_ITEM(), k = b % per_stream, top = b / per_stream * stream_rows;
+    if (b < items) rgbdgmm_spatial_rows(answer, fused, width, top, top + stream_rows, top + (int)((long)stream_rows * k / per_stream),
+                                        top + (int)((long)stream_rows * (k + 1) / per_stream), radius, column + b * width);
+}

@@ -10,9 +10,11 @@
 #include <cstdint>
 #include <cstring>
 #include <type_traits>
+#include <vector>
 
 #include "rgbdgmm/depth.hpp"
 #include "rgbdgmm/frame.hpp"
+#include "rgbdgmm/kernel/spatial.h"
 #include "rgbdgmm/kernel/stages.h"
 #include "rgbdgmm/params.hpp"
 #include "rgbdgmm/policy.hpp"
@@ -171,12 +173,15 @@ inline FusionCounts fusion_counts(const rgbdgmm_fusion_planes& f, int width, int
     return c;
 }
 
-/// Fusion on rows [y0, y1) of the colour frame with the frame's share; each
-/// pixel's depth in mm from the registered planes, or from the input frame.
+/// Fusion on rows [y0, y1) of the colour frame with the frame's share, into
+/// `answer` (fused_mask, or the spatial stage's input); each pixel's depth in
+/// mm from the registered planes, or from the input frame.
 template <class P>
-void fuse_rows(State& s, const FrameInputs& in, Result& out, FusionDepth from, float share, int y0, int y1)
+void fuse_rows(State& s, const FrameInputs& in, Result& out, FusionDepth from, float share, int y0, int y1,
+               std::uint8_t* answer)
 {
-    const rgbdgmm_fusion_planes f = fusion_planes(s, out, from);
+    rgbdgmm_fusion_planes f = fusion_planes(s, out, from);
+    f.fused = answer;
     const int width = out.fused_mask.width;
     for (int y = y0; y < y1; ++y) {
         for (int x = 0; x < width; ++x) {
@@ -208,24 +213,65 @@ float frame_share(State& s, Result& out, FusionDepth from, int y0, int y1)
     return 0.0f;
 }
 
-/// The fused output of rows [y0, y1): fusion with the frame's share (from
-/// frame_share over the frame's rows), or a copy of the one mask.
+/// The per-pixel answer: what the spatial stage (when it runs) reads.
+/// A fusion's is its own plane, `decided`, as the stage writes fused_mask; a
+/// policy with one mask has that mask.
 template <class P>
-void output_rows(State& s, const FrameInputs& in, Result& out, FusionDepth from, float share, int y0, int y1)
+class Answer {
+public:
+    /// Sized for `out`, with the stage or without it.
+    void prepare(const Result& out, bool spatial)
+    {
+        spatial_ = spatial;
+        if constexpr (P::fuses)
+            if (spatial) decided_.resize(out.fused_mask.data.size());
+    }
+    bool spatial() const { return spatial_; }
+    /// Where fusion writes: fused_mask itself unless the stage follows.
+    std::uint8_t* fusion_target(Result& out) { return spatial_ ? decided_.data() : out.fused_mask.data.data(); }
+    const std::uint8_t* plane(const Result& out) const
+    {
+        if constexpr (P::fuses) return decided_.data();
+        return (P::has_colour ? out.colour_mask : out.depth_mask).data.data();
+    }
+
+private:
+    bool spatial_ = false;
+    std::vector<std::uint8_t> decided_;
+};
+
+/// The per-pixel answer of rows [y0, y1): fusion with the frame's share (from
+/// frame_share over the frame's rows), or without the spatial stage a copy of
+/// the one mask into fused_mask.
+template <class P>
+void output_rows(State& s, const FrameInputs& in, Result& out, FusionDepth from, float share, Answer<P>& answer, int y0,
+                 int y1)
 {
     if constexpr (P::fuses) {
-        fuse_rows<P>(s, in, out, from, share, y0, y1);
+        fuse_rows<P>(s, in, out, from, share, y0, y1, answer.fusion_target(out));
     } else {
         (void)s;
         (void)in;
         (void)from;
         (void)share;
+        if (answer.spatial()) return;
         const Plane<std::uint8_t>& only = P::has_colour ? out.colour_mask : out.depth_mask;
         const std::size_t begin = static_cast<std::size_t>(y0) * only.width;
         const std::size_t end = static_cast<std::size_t>(y1) * only.width;
         std::copy(only.data.begin() + static_cast<std::ptrdiff_t>(begin), only.data.begin() + static_cast<std::ptrdiff_t>(end),
                   out.fused_mask.data.begin() + static_cast<std::ptrdiff_t>(begin));
     }
+}
+
+/// The spatial stage on rows [y0, y1) of the image of rows [top, bottom)
+/// (a stream's), from the answer into fused_mask. Reads the answer's rows
+/// up to `radius` beyond the band: every row of the image must be decided first.
+template <class P>
+void spatial_rows(const Answer<P>& answer, Result& out, int radius, int top, int bottom, int y0, int y1)
+{
+    const int width = out.fused_mask.width;
+    std::vector<std::uint16_t> column(static_cast<std::size_t>(width));
+    rgbdgmm_spatial_rows(answer.plane(out), out.fused_mask.data.data(), width, top, bottom, y0, y1, radius, column.data());
 }
 
 /// The mixture stages on rows [y0, y1), for inputs whose colour and depth

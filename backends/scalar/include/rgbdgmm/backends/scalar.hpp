@@ -29,7 +29,7 @@ struct ScalarBackend {
         void process(const FrameInputs& in, const FrameParams& fp, Result& out)
         {
             host::mixture_rows<P>(state_, in, fp, out, 0, height_);
-            output(in, out, host::FusionDepth::own_grid);
+            output(in, fp, out, host::FusionDepth::own_grid);
         }
         /// Registered pipelines, in two halves around the registration: the
         /// mixtures (each on its own grid), then fusion in the colour grid,
@@ -39,7 +39,10 @@ struct ScalarBackend {
             if constexpr (P::has_colour) host::colour_rows<P>(state_, in, fp, out, 0, height_);
             if constexpr (P::depth_mixture) host::depth_rows<P>(state_, in, fp, out, 0, state_.depth.height);
         }
-        void fuse(const FrameInputs& in, Result& out) { output(in, out, host::FusionDepth::registered); }
+        void fuse(const FrameInputs& in, const FrameParams& fp, Result& out)
+        {
+            output(in, fp, out, host::FusionDepth::registered);
+        }
         /// engine_contract.hpp: the rows as `streams` cameras' frames.
         void set_streams(int streams) { streams_ = streams; }
         const State& state() const { return state_; }
@@ -47,18 +50,24 @@ struct ScalarBackend {
         void clear() { state_.clear(); }
 
     private:
-        /// The fused output of each stream's rows, with its own frame's share.
-        void output(const FrameInputs& in, Result& out, host::FusionDepth from)
+        /// The final answer of each stream's rows: the per-pixel one, with
+        /// its own frame's share, then the spatial stage.
+        void output(const FrameInputs& in, const FrameParams& fp, Result& out, host::FusionDepth from)
         {
             const int rows = height_ / streams_;
+            answer_.prepare(out, fp.spatial_radius > 0);
             for (int y0 = 0; y0 < height_; y0 += rows)
-                host::output_rows<P>(state_, in, out, from, host::frame_share<P>(state_, out, from, y0, y0 + rows), y0,
-                                     y0 + rows);
+                host::output_rows<P>(state_, in, out, from, host::frame_share<P>(state_, out, from, y0, y0 + rows), answer_,
+                                     y0, y0 + rows);
+            if (answer_.spatial())
+                for (int y0 = 0; y0 < height_; y0 += rows)
+                    host::spatial_rows<P>(answer_, out, fp.spatial_radius, y0, y0 + rows, y0, y0 + rows);
         }
 
         State state_;
         int height_;
         int streams_ = 1;
+        host::Answer<P> answer_;
     };
 };
 

@@ -218,7 +218,7 @@ struct ThreadedBackend {
         void process(const FrameInputs& in, const FrameParams& fp, Result& out)
         {
             on_bands(height_, [&](int y0, int y1) { host::mixture_rows<P>(state_, in, fp, out, y0, y1); });
-            fuse(in, out, host::FusionDepth::own_grid);
+            fuse(in, fp, out, host::FusionDepth::own_grid);
         }
         /// Foreground order (engine_contract.hpp): mixtures, the
         /// registration passes, fusion on the registered planes.
@@ -249,7 +249,7 @@ struct ThreadedBackend {
                                      out.registered_depth_mm.data.data(), out.registered_depth_mask.data.data(),
                                      out.registered_depth_margin.data.data(), y0, y1);
             });
-            fuse(in, out, host::FusionDepth::registered);
+            fuse(in, fp, out, host::FusionDepth::registered);
         }
         /// Raw-depth order (engine_contract.hpp): registers
         /// in.depth into the colour grid, then every stage of process().
@@ -265,7 +265,7 @@ struct ThreadedBackend {
                 registered_.convert(y0 * width_, y1 * width_);
                 host::mixture_rows<P>(state_, registered, fp, out, y0, y1);
             });
-            fuse(registered, out, host::FusionDepth::own_grid);
+            fuse(registered, fp, out, host::FusionDepth::own_grid);
         }
         const State& state() const { return state_; }
         void set_state(const State& s) { state_ = s; }
@@ -281,9 +281,12 @@ struct ThreadedBackend {
 
     private:
         /// Fusion on the colour grid's bands, after each stream's counts are
-        /// summed over its bands (integers: the sum has no order to keep).
-        void fuse(const FrameInputs& in, Result& out, host::FusionDepth from)
+        /// summed over its bands (integers: the sum has no order to keep);
+        /// then the spatial stage, once every band's answer is in (a band
+        /// reads its neighbours' rows).
+        void fuse(const FrameInputs& in, const FrameParams& fp, Result& out, host::FusionDepth from)
         {
+            answer_.prepare(out, fp.spatial_radius > 0);
             if constexpr (P::counts_frame) {
                 for (std::atomic<unsigned>& c : counts_) c.store(0);
                 const rgbdgmm_fusion_planes planes = host::fusion_planes(state_, out, from);
@@ -296,8 +299,14 @@ struct ThreadedBackend {
                     shares_[s] = rgbdgmm_fusion_share(counts_[2 * s].load(), counts_[2 * s + 1].load());
             }
             on_stream_bands([&](int s, int y0, int y1) {
-                host::output_rows<P>(state_, in, out, from, shares_[static_cast<std::size_t>(s)], y0, y1);
+                host::output_rows<P>(state_, in, out, from, shares_[static_cast<std::size_t>(s)], answer_, y0, y1);
             });
+            if (answer_.spatial()) {
+                const int rows = height_ / streams_;
+                on_stream_bands([&](int s, int y0, int y1) {
+                    host::spatial_rows<P>(answer_, out, fp.spatial_radius, s * rows, (s + 1) * rows, y0, y1);
+                });
+            }
         }
         /// Runs f(stream, y0, y1) on bands of the colour grid that each lie
         /// within one stream's rows, all threads, and joins.
@@ -368,6 +377,7 @@ struct ThreadedBackend {
         std::vector<float> shares_ = std::vector<float>(1, 0.0f);                           ///< per stream: the frame's share
         RegistrationPasses passes_;    // registration scratch
         RegisteredDepth<typename P::depth_layout> registered_;  // raw-depth order: the registered frame
+        host::Answer<P> answer_;  // the per-pixel answer, for the spatial stage
     };
 };
 

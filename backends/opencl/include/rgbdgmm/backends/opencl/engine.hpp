@@ -188,6 +188,7 @@ struct OpenCLBackend {
             Slot& s = slots_[head_ % slots_.size()];
             upload(in, s);
             s.registered = mode == Mode::foreground;
+            s.spatial = fp.spatial_radius > 0;
             s.direct = direct;
             cl_mem depth_in = P::has_depth ? s.depth.device.get() : dummy_.get();
             if constexpr (P::has_depth) {
@@ -200,6 +201,7 @@ struct OpenCLBackend {
             }
             if constexpr (P::counts_frame) count_stage(s);
             if constexpr (P::fuses) fuse_stage(s, depth_in);
+            if (s.spatial) spatial_stage(fp, s);
             clFlush(compute_.get());
             download(s);
             ++head_;
@@ -285,9 +287,21 @@ struct OpenCLBackend {
             run<opencl::stage::fuse_stage>({round_up(static_cast<std::size_t>(plane_), 64), &s.ev_compute},
                                    s.device(plane::colour_mask), s.device(plane::colour_margin), s.device(plane::colour_chroma),
                                    s.device(plane::colour_hue), s.fusion_depth_mask(), s.fusion_depth_margin(),
-                                   fusion_counter_.get(), fusion_output_.get(), s.device(plane::fused_mask),
+                                   fusion_counter_.get(), fusion_output_.get(),
+                                   s.spatial ? decided_.get() : s.device(plane::fused_mask),
                                    fusion_counts_.get(), cl_int(plane_ / streams_), cl_int(s.registered ? 1 : 0),
                                    s.registered ? s.device(plane::registered_depth_mm) : dummy_.get(), depth_in, cl_int(plane_));
+        }
+        /// The spatial stage, from the per-pixel answer (fusion's, or the one
+        /// mask) into the slot's fused_mask.
+        void spatial_stage(const FrameParams& fp, Slot& s)
+        {
+            const cl_mem answer = P::fuses ? decided_.get() : s.device(P::has_colour ? plane::colour_mask : plane::depth_mask);
+            const int bands = streams_ * spatial_per_stream_;
+            run<opencl::stage::spatial_stage>({round_up(static_cast<std::size_t>(bands), 64), &s.ev_compute}, answer,
+                                              s.device(plane::fused_mask), spatial_column_.get(), cl_int(width_),
+                                              cl_int(height_ / streams_), cl_int(spatial_per_stream_),
+                                              cl_int(fp.spatial_radius), cl_int(bands));
         }
         /// Downloads every output of the slot once the frame is computed,
         /// into its staging or straight into s.direct's planes.
@@ -319,41 +333,19 @@ struct OpenCLBackend {
         /// Outputs::all.
         bool downloads(const Slot& s, int k) const
         {
-            if (plane::source(k) == PlaneSource::registration && !s.registered) return false;
+            if (!keeps(k, s.registered)) return false;
+            if (k == plane::fused_mask) return P::fuses || s.spatial;
             return options_.outputs == Outputs::all || plane::is_mask(k);
         }
 
-        struct Launch {
-            std::size_t global;
-            opencl::detail::Event* done = nullptr;
-            std::array<cl_event, 2> after{};
-            std::size_t group = 0;
-        };
-        /// Sets Stage's arguments, checked against stage_list.h, and
-        /// enqueues it as `how` says (launch()).
+        using Launch = opencl::Launch;
+        /// Stage's kernel with these arguments, as `how` says (stages.hpp).
         template <class Stage, class... Args>
         void run(const Launch& how, const Args&... args)
         {
-            cl_kernel k = kernels_[Stage::index].get();
-            opencl::set_stage_args<Stage>(k, args...);
-            launch(Stage::kernel, k, how.global, how.done, how.after, how.group);
+            opencl::enqueue_stage<Stage>(compute_.get(), kernels_[Stage::index].get(), how, work_group_size_, args...);
         }
         static cl_int fills(const Registration& reg) { return reg.fills_cracks() ? 1 : 0; }
-        void launch(const char* stage, cl_kernel k, std::size_t global, opencl::detail::Event* done,
-                    std::array<cl_event, 2> after, std::size_t group)
-        {
-            cl_event waits[2];
-            cl_uint count = 0;
-            for (cl_event e : after)
-                if (e) waits[count++] = e;
-            cl_event ev = nullptr;
-            if (group == 0) group = work_group_size_;
-            const std::size_t* local = group > 0 ? &group : nullptr;
-            const cl_int st = clEnqueueNDRangeKernel(compute_.get(), k, 1, nullptr, &global, local, count,
-                                                     count ? waits : nullptr, done ? &ev : nullptr);
-            if (st != CL_SUCCESS) opencl::check(st, (std::string("clEnqueueNDRangeKernel(") + stage + ")").c_str());
-            if (done) done->reset(ev);
-        }
         /// Passes 1-2 over the depth frame `depth` (after the upload `after`,
         /// if any): zkey, and with_winner the winner, of every colour pixel.
         void nearest_samples(const Registration& reg, cl_mem depth, cl_event after, bool with_winner)
@@ -418,7 +410,7 @@ struct OpenCLBackend {
                 }
                 for (int k = 0; k < plane::count; ++k) {
                     opencl::detail::Staged& o = s.out[static_cast<std::size_t>(k)];
-                    if (plane::source(k) == PlaneSource::registration && has_plane<P>(plane::source(k), true) && o.bytes == 0)
+                    if (plane::source(k) == PlaneSource::registration && keeps(k, true) && o.bytes == 0)
                         o.create(c, download_.get(), nc * plane::element_bytes[k], false);
                 }
             }
@@ -437,13 +429,13 @@ struct OpenCLBackend {
             // A synchronous frame was downloaded into `out` itself.
             for_each_plane(out, [&](int k, PlaneSource source, auto& plane) {
                 const opencl::detail::Staged& from = s.out[static_cast<std::size_t>(k)];
-                if (!has_plane<P>(source, s.registered) || (source == PlaneSource::fusion && !P::fuses)) return;
+                if (!keeps(k, s.registered) || (k == plane::fused_mask && !downloads(s, k))) return;
                 if (!downloads(s, k))
                     plane = std::decay_t<decltype(plane)>{};  // Outputs::masks: empty, nothing stale (freed once)
                 else if (from.bytes && !s.direct)
                     std::memcpy(plane.data.data(), from.host, from.bytes);
             });
-            if constexpr (!P::fuses) out.fused_mask.data = P::has_colour ? out.colour_mask.data : out.depth_mask.data;
+            if (!P::fuses && !s.spatial) out.fused_mask.data = P::has_colour ? out.colour_mask.data : out.depth_mask.data;
             s.direct = nullptr;
             s.ev_up_colour.reset();
             s.ev_up_depth.reset();
@@ -511,7 +503,7 @@ struct OpenCLBackend {
             if (in_flight() != 0)
                 throw std::logic_error("rgbdgmm: OpenCLBackend: set_streams() with frames in flight");
             streams_ = streams;
-            make_counts();
+            make_stream_buffers();
             clear();
         }
 
@@ -577,7 +569,8 @@ struct OpenCLBackend {
             fusion_counter_ = make_buffer(c, CL_MEM_READ_WRITE, host_state_.fusion_counter.size());
             fusion_output_ = make_buffer(c, CL_MEM_READ_WRITE, host_state_.fusion_output.size());
             dummy_ = make_buffer(c, CL_MEM_READ_ONLY, 4);
-            make_counts();
+            if constexpr (P::fuses) decided_ = make_buffer(c, CL_MEM_READ_WRITE, static_cast<std::size_t>(plane_));
+            make_stream_buffers();
             clear();
             const std::size_t n = static_cast<std::size_t>(plane_);
             const std::size_t nd = static_cast<std::size_t>(depth_plane_);
@@ -587,24 +580,33 @@ struct OpenCLBackend {
                 if constexpr (P::has_depth) s.depth.create(c, upload_.get(), nd * bytes_per_pixel(P::depth_layout::format), true);
                 // Registration's planes come with the Registration (prepare()).
                 for (int k = 0; k < plane::count; ++k) {
-                    const PlaneSource source = plane::source(k);
-                    if (!has_plane<P>(source, false) || (source == PlaneSource::fusion && !P::fuses)) continue;
-                    s.out[static_cast<std::size_t>(k)].create(c, download_.get(),
-                                                              (source == PlaneSource::depth ? nd : n) * plane::element_bytes[k],
-                                                              false);
+                    if (!keeps(k, false)) continue;
+                    s.out[static_cast<std::size_t>(k)].create(
+                        c, download_.get(), (plane::source(k) == PlaneSource::depth ? nd : n) * plane::element_bytes[k], false);
                 }
             }
             opencl::check(clFinish(compute_.get()), "clFinish");
         }
 
-        /// The frame context's counts, two per stream, and the counting
-        /// work-items per stream: about 256 pixels each, in whole groups of 64.
-        void make_counts()
+        /// What depends on the stream count: the frame context's counts, two
+        /// per stream, the counting work-items per stream (about 256 pixels
+        /// each, in whole groups of 64), and the spatial stage's bands.
+        void make_stream_buffers()
         {
             fusion_counts_ = opencl::detail::make_buffer(ctx_->get(), CL_MEM_READ_WRITE,
                                                          2 * static_cast<std::size_t>(streams_) * sizeof(cl_uint));
             count_stride_ = round_up((static_cast<std::size_t>(plane_ / streams_) + 255) / 256, 64);
+            // The spatial stage: bands of 16 rows on a CPU device, rows on a GPU.
+            const int stream_rows = height_ / streams_;
+            spatial_per_stream_ = ctx_->info().gpu ? stream_rows : (stream_rows + 15) / 16;
+            spatial_column_ = opencl::detail::make_buffer(
+                ctx_->get(), CL_MEM_READ_WRITE,
+                static_cast<std::size_t>(streams_) * spatial_per_stream_ * width_ * sizeof(cl_ushort));
         }
+        /// Whether the engine keeps plane k (device buffers, downloads) for a
+        /// frame registered or not: every plane of the policy's results
+        /// (has_plane), fused_mask too where it is the spatial stage's output.
+        static constexpr bool keeps(int k, bool registered) { return has_plane<P>(plane::source(k), registered); }
 
         /// Copies a frame row by row into packed staging (stride = width).
         static void pack(const ImageView& v, std::uint8_t* to, std::size_t bpp)
@@ -624,6 +626,9 @@ struct OpenCLBackend {
         opencl::detail::Queue upload_, compute_, download_;
         MixtureBuffers colour_, depth_;
         opencl::detail::Mem fusion_counter_, fusion_output_, dummy_;
+        opencl::detail::Mem decided_;         ///< a fusion's per-pixel answer, the spatial stage's input
+        opencl::detail::Mem spatial_column_;  ///< the spatial stage's column counts, one row per band
+        int spatial_per_stream_ = 1;          ///< the spatial stage's bands per stream
         int streams_ = 1;
         opencl::detail::Mem fusion_counts_;  ///< the frame context's two counts per stream (rgbdgmm_fusion_count_stage)
         std::size_t count_stride_ = 64;      ///< counting work-items per stream

@@ -74,6 +74,7 @@ struct Slot {
     std::array<Staged, plane::count> out;
     Event ev_up_colour, ev_up_depth, ev_compute, ev_download;
     bool registered = false;  ///< this frame downloads the registered planes
+    bool spatial = false;     ///< this frame runs the spatial stage (into fused_mask on the device)
     /// A synchronous frame's Result: the downloads go straight into its
     /// planes instead of through the staging (one copy less); null otherwise.
     Result* direct = nullptr;

@@ -38,6 +38,12 @@
     P(G(uchar), output) P(G(uchar), fused) P(G(const uint), counts) P(V(int), stream_plane) P(V(int), registered) \
     P(G(const float), depth_mm) P(G(const RGBDGMM_DEPTH_T), depth)
 
+/* The spatial stage (kernel/spatial.h): items = bands, per_stream in each
+ * stream's rows, each with its row of `column` scratch. */
+#define RGBDGMM_SPATIAL_STAGE(P, G, V)                                                                          \
+    P(G(const uchar), answer) P(G(uchar), fused) P(G(ushort), column) P(V(int), width) P(V(int), stream_rows) \
+    P(V(int), per_stream) P(V(int), radius)
+
 /* Registration (kernel/registration.h): items = depth pixels (sample, claim),
  * depth rows (row_range), bands (nearest) or colour pixels (resolve). */
 #define RGBDGMM_REG_SAMPLE_STAGE(P, G, V)                                                            \
@@ -61,6 +67,7 @@
 #define RGBDGMM_STAGES(S)                                                                              \
     S(colour_stage, RGBDGMM_COLOUR_STAGE) S(depth_stage, RGBDGMM_DEPTH_STAGE)                           \
     S(fusion_count_stage, RGBDGMM_FUSION_COUNT_STAGE) S(fuse_stage, RGBDGMM_FUSE_STAGE)                 \
+    S(spatial_stage, RGBDGMM_SPATIAL_STAGE)                                                             \
     S(reg_sample_stage, RGBDGMM_REG_SAMPLE_STAGE) S(reg_claim_stage, RGBDGMM_REG_CLAIM_STAGE)           \
     S(reg_row_range_stage, RGBDGMM_REG_ROW_RANGE_STAGE) S(reg_nearest_stage, RGBDGMM_REG_NEAREST_STAGE) \
     S(reg_resolve_stage, RGBDGMM_REG_RESOLVE_STAGE) S(reg_resolve_depth_stage, RGBDGMM_REG_RESOLVE_DEPTH_STAGE)

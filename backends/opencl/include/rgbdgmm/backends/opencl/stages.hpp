@@ -1,11 +1,15 @@
 // rgbdgmm/backends/opencl/stages.hpp - the host's view of stage_list.h: one
 // type per OpenCL entry point, naming its kernel and the host types of its
 // parameters in order, and set_stage_args, which refuses at compile time
-// arguments that differ from the list.
+// arguments that differ from the list; enqueue_stage launches one.
 #pragma once
 
+#include <array>
+#include <cstddef>
+#include <string>
 #include <type_traits>
 
+#include "rgbdgmm/backends/opencl/error.hpp"
 #include "rgbdgmm/backends/opencl/handle.hpp"
 #include "rgbdgmm/backends/opencl/kernel_args.hpp"
 #include "rgbdgmm/backends/opencl/stage_list.h"
@@ -59,6 +63,35 @@ void set_stage_args(cl_kernel k, const Args&... args)
                   "rgbdgmm: these kernel arguments differ from stage_list.h's parameters for this stage (in number, "
                   "order or type: a __global pointer is a cl_mem, every stage ends with cl_int items)");
     set_args(k, args...);
+}
+
+/// How a stage runs: `global` work-items; the event of its end into `done`
+/// (if given); up to two events it waits for (null: none); work-items per
+/// group (0: the caller's default).
+struct Launch {
+    std::size_t global;
+    detail::Event* done = nullptr;
+    std::array<cl_event, 2> after{};
+    std::size_t group = 0;
+};
+
+/// Sets the arguments of Stage's kernel `k` (set_stage_args) and enqueues it
+/// on `queue` as `how` says; `default_group` 0: the driver's group size.
+template <class Stage, class... Args>
+void enqueue_stage(cl_command_queue queue, cl_kernel k, const Launch& how, std::size_t default_group, const Args&... args)
+{
+    set_stage_args<Stage>(k, args...);
+    cl_event waits[2];
+    cl_uint count = 0;
+    for (cl_event e : how.after)
+        if (e) waits[count++] = e;
+    cl_event ev = nullptr;
+    const std::size_t group = how.group != 0 ? how.group : default_group;
+    const std::size_t* local = group > 0 ? &group : nullptr;
+    const cl_int st = clEnqueueNDRangeKernel(queue, k, 1, nullptr, &how.global, local, count, count ? waits : nullptr,
+                                             how.done ? &ev : nullptr);
+    if (st != CL_SUCCESS) check(st, (std::string("clEnqueueNDRangeKernel(") + Stage::kernel + ")").c_str());
+    if (how.done) how.done->reset(ev);
 }
 
 }  // namespace opencl

@@ -1,0 +1,212 @@
+// tests/test_spatial.cpp - the spatial-coherence stage (kernel/spatial.h):
+// the box count against a direct count of every window, bands cut at every
+// row, the stream edges, k = 1, constant frames, and the stage through the
+// front end (its defaults and its refusals). The backends' byte equality
+// with it on is in the cross-checks (backend_cases.hpp's adversarial frames).
+#include <doctest/doctest.h>
+
+#include <cstring>
+#include <stdexcept>
+#include <vector>
+
+#include "cross_check.hpp"
+
+namespace {
+
+using namespace rgbdgmm;
+
+using Mask = std::vector<std::uint8_t>;
+
+/// A mask of foreground, background and shadow pixels, with runs, so that
+/// the windows see every count.
+Mask random_mask(int width, int height, std::uint32_t seed, int foreground_percent)
+{
+    xcheck::XorShift32 rng{seed};
+    Mask m(static_cast<std::size_t>(width) * height);
+    for (std::uint8_t& v : m) {
+        const std::uint32_t r = rng.next() % 100u;
+        v = r < static_cast<std::uint32_t>(foreground_percent) ? 255 : r < 90u ? 0 : 127;
+    }
+    return m;
+}
+
+/// The vote counted window by window: what the box count must give.
+Mask direct_vote(const Mask& src, int width, int top, int bottom, int r)
+{
+    Mask out = src;
+    for (int y = top; y < bottom; ++y)
+        for (int x = 0; x < width; ++x) {
+            int count = 0;
+            int area = 0;
+            for (int yy = y - r; yy <= y + r; ++yy)
+                for (int xx = x - r; xx <= x + r; ++xx) {
+                    if (yy < top || yy >= bottom || xx < 0 || xx >= width) continue;
+                    ++area;
+                    count += src[static_cast<std::size_t>(yy) * width + xx] == 255;
+                }
+            const std::uint8_t centre = src[static_cast<std::size_t>(y) * width + x];
+            std::uint8_t v = centre;
+            if (2 * count > area) v = 255;
+            else if (2 * count < area && centre == 255) v = 0;
+            out[static_cast<std::size_t>(y) * width + x] = v;
+        }
+    return out;
+}
+
+/// The stage over rows [y0, y1) of the image [top, bottom), into `dst`.
+void box_vote(const Mask& src, Mask& dst, int width, int top, int bottom, int y0, int y1, int r)
+{
+    std::vector<std::uint16_t> column(static_cast<std::size_t>(width), 0xffff);  // scratch: any content
+    rgbdgmm_spatial_rows(src.data(), dst.data(), width, top, bottom, y0, y1, r, column.data());
+}
+
+}  // namespace
+
+TEST_CASE("the spatial stage's box count equals a direct count of every window, at the image's edges too")
+{
+    const int sizes[][2] = {{1, 1}, {1, 9}, {9, 1}, {2, 3}, {13, 9}, {33, 17}, {16, 40}};
+    std::uint32_t seed = 11u;
+    for (const auto& size : sizes)
+        for (int r = 0; r <= RGBDGMM_SPATIAL_MAX_WINDOW / 2; ++r)
+            for (int percent : {0, 30, 50, 70, 100}) {
+                const int w = size[0], h = size[1];
+                const Mask src = random_mask(w, h, ++seed, percent);
+                Mask got(src.size(), 1);
+                box_vote(src, got, w, 0, h, 0, h, r);
+                INFO(w << "x" << h << " radius " << r << " foreground " << percent << "%");
+                CHECK(got == direct_vote(src, w, 0, h, r));
+            }
+}
+
+TEST_CASE("the spatial stage gives the same bytes for bands cut at every row")
+{
+    const int w = 23, h = 31;
+    for (int r : {1, 2, 4, 7}) {
+        const Mask src = random_mask(w, h, 99u + static_cast<std::uint32_t>(r), 50);
+        Mask whole(src.size());
+        box_vote(src, whole, w, 0, h, 0, h, r);
+        for (int cut = 0; cut <= h; ++cut) {
+            Mask banded(src.size(), 1);
+            box_vote(src, banded, w, 0, h, 0, cut, r);
+            box_vote(src, banded, w, 0, h, cut, h, r);
+            INFO("radius " << r << ", bands [0, " << cut << ") and [" << cut << ", " << h << ")");
+            CHECK(std::memcmp(banded.data(), whole.data(), whole.size()) == 0);
+        }
+        // Every row a band of its own.
+        Mask rows(src.size(), 1);
+        for (int y = 0; y < h; ++y) box_vote(src, rows, w, 0, h, y, y + 1, r);
+        CHECK(rows == whole);
+    }
+}
+
+TEST_CASE("the spatial stage's windows stop at a stream's rows")
+{
+    const int w = 17, h = 12;
+    const Mask a = random_mask(w, h, 5u, 20);
+    const Mask b = random_mask(w, h, 6u, 80);
+    Mask stacked = a;
+    stacked.insert(stacked.end(), b.begin(), b.end());
+    Mask got(stacked.size());
+    box_vote(stacked, got, w, 0, h, 0, h, 3);
+    box_vote(stacked, got, w, h, 2 * h, h, 2 * h, 3);
+    Mask alone_a(a.size()), alone_b(b.size());
+    box_vote(a, alone_a, w, 0, h, 0, h, 3);
+    box_vote(b, alone_b, w, 0, h, 0, h, 3);
+    CHECK(std::memcmp(got.data(), alone_a.data(), alone_a.size()) == 0);
+    CHECK(std::memcmp(got.data() + alone_a.size(), alone_b.data(), alone_b.size()) == 0);
+}
+
+TEST_CASE("a 1x1 window is no stage; constant frames stay as they are")
+{
+    const int w = 19, h = 14;
+    const Mask src = random_mask(w, h, 7u, 50);
+    Mask got(src.size());
+    box_vote(src, got, w, 0, h, 0, h, 0);
+    CHECK(got == src);
+    for (std::uint8_t value : {0, 255, 127}) {
+        const Mask flat(static_cast<std::size_t>(w) * h, value);
+        for (int r : {1, 3, 7}) {
+            Mask out(flat.size(), 1);
+            box_vote(flat, out, w, 0, h, 0, h, r);
+            INFO("value " << int(value) << " radius " << r);
+            CHECK(out == flat);
+        }
+    }
+}
+
+TEST_CASE("a speck vanishes, a pinhole closes, a straight edge stays")
+{
+    const int w = 9, h = 9;
+    Mask speck(static_cast<std::size_t>(w) * h, 0);
+    speck[4 * w + 4] = 255;
+    Mask out(speck.size());
+    box_vote(speck, out, w, 0, h, 0, h, 1);
+    CHECK(out == Mask(speck.size(), 0));
+    Mask pinhole(speck.size(), 255);
+    pinhole[4 * w + 4] = 0;
+    box_vote(pinhole, out, w, 0, h, 0, h, 1);
+    CHECK(out == Mask(speck.size(), 255));
+    Mask half(speck.size(), 0);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < 4; ++x) half[static_cast<std::size_t>(y) * w + x] = 255;
+    box_vote(half, out, w, 0, h, 0, h, 2);
+    CHECK(out == half);
+}
+
+namespace {
+using RgbdPolicy = Policy<Mixtures<3>, ColourBgr8, Depth16, ChromaFusion>;
+using ColourPolicy = Policy<Mixtures<3>, ColourBgr8, NoDepth>;
+
+template <class P>
+std::vector<Mask> run_masks(const Params& params, int frames = 12)
+{
+    const int w = 48, h = 36;
+    xcheck::Scene scene(w, h, 4242u);
+    xcheck::Runner<P, ScalarBackend> runner(w, h, {}, params);
+    std::vector<Mask> masks;
+    for (int n = 0; n < frames; ++n) {
+        scene.render(n * 3);
+        masks.push_back(runner.apply(scene.inputs<P>(), -1.0).fused_mask.data);
+    }
+    return masks;
+}
+
+Params with_window(int window)
+{
+    Params p;
+    p.spatialWindow = window;
+    return p;
+}
+}  // namespace
+
+TEST_CASE("spatialWindow's default: the RGB-D window where colour and depth are fused, off for one mixture")
+{
+    CHECK(spatial_window(Params{}, true) == rgbd_spatial_window);
+    CHECK(spatial_window(Params{}, false) == 1);
+    CHECK(run_masks<RgbdPolicy>(Params{}) == run_masks<RgbdPolicy>(with_window(rgbd_spatial_window)));
+    CHECK(run_masks<ColourPolicy>(Params{}) == run_masks<ColourPolicy>(with_window(1)));
+    // The stage changes something on this scene (else the two checks above prove nothing).
+    CHECK(run_masks<RgbdPolicy>(with_window(1)) != run_masks<RgbdPolicy>(with_window(rgbd_spatial_window)));
+    CHECK(run_masks<ColourPolicy>(with_window(1)) != run_masks<ColourPolicy>(with_window(5)));
+}
+
+TEST_CASE("the front end's spatial stage is the vote over the per-pixel answer of each frame")
+{
+    const std::vector<Mask> plain = run_masks<RgbdPolicy>(with_window(1));
+    const std::vector<Mask> voted = run_masks<RgbdPolicy>(with_window(7));
+    REQUIRE(plain.size() == voted.size());
+    for (std::size_t n = 0; n < plain.size(); ++n) {
+        INFO("frame " << n);
+        CHECK(voted[n] == direct_vote(plain[n], 48, 0, 36, 3));
+    }
+}
+
+TEST_CASE("spatialWindow other than 0 or an odd size up to 15 is refused, naming it")
+{
+    for (int bad : {-1, 2, 4, 16, 17, 1001}) {
+        INFO("spatialWindow = " << bad);
+        CHECK_THROWS_WITH_AS((Segmenter<RgbdPolicy, ScalarBackend>(8, 8, with_window(bad))),
+                             doctest::Contains("spatialWindow"), std::invalid_argument);
+    }
+    for (int good : {0, 1, 3, 15}) CHECK_NOTHROW((Segmenter<RgbdPolicy, ScalarBackend>(8, 8, with_window(good))));
+}
