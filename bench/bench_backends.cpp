@@ -11,7 +11,9 @@
 //   full                 the full pipeline: colour and depth mixtures (M = 5),
 //                        depth registered from the Kinect v1 calibration
 //                        (scaled to the size) in the foreground order, the
-//                        default fusion rule
+//                        default fusion rule, then the spatial stage
+//                        (5x5, the default where colour and depth are fused)
+//   full_per_pixel       full with the spatial stage off (its cost: full / this)
 //   full_raw_depth       the same in the raw-depth order
 //   fused_list1          fused with List 1 (Hysteresis<3>), 640x480 only
 // Threaded rows run with 1, 2 and all hardware threads (threaded1, threaded2,
@@ -180,8 +182,9 @@ template <class P, class Backend>
 class OurRunner : public FrameRunner {
 public:
     /// registration: nullptr for one grid, else the order.
-    OurRunner(Size s, const RegistrationOrder* registration, const typename Backend::Options& options)
-        : f_(bench::frames(s.w, s.h)), seg_(make_segmenter(s, registration, options))
+    OurRunner(Size s, const RegistrationOrder* registration, const typename Backend::Options& options,
+              const Params& params)
+        : f_(bench::frames(s.w, s.h)), seg_(make_segmenter(s, registration, options, params))
     {
         const State model = State::for_policy<P>(s.w, s.h, seg_->depth_width(), seg_->depth_height());
         const double state = model_bytes(model.colour) + model_bytes(model.depth) +
@@ -214,14 +217,15 @@ public:
 
 protected:
     static std::unique_ptr<Segmenter<P, Backend>> make_segmenter(Size s, const RegistrationOrder* registration,
-                                                                 const typename Backend::Options& options)
+                                                                 const typename Backend::Options& options,
+                                                                 const Params& params)
     {
         if constexpr (P::has_colour && P::has_depth) {
             if (registration)
-                return std::make_unique<Segmenter<P, Backend>>(xcheck::kinect_v1_scaled(s.w, s.h), Params{}, *registration,
+                return std::make_unique<Segmenter<P, Backend>>(xcheck::kinect_v1_scaled(s.w, s.h), params, *registration,
                                                                RegistrationOptions{}, options);
         }
-        return std::make_unique<Segmenter<P, Backend>>(s.w, s.h, Params{}, options);
+        return std::make_unique<Segmenter<P, Backend>>(s.w, s.h, params, options);
     }
     const bench::FrameRing& f_;
     std::unique_ptr<Segmenter<P, Backend>> seg_;
@@ -233,7 +237,7 @@ protected:
 template <class P, class Backend>
 class PipelinedRunner : public OurRunner<P, Backend> {
 public:
-    explicit PipelinedRunner(Size s) : OurRunner<P, Backend>(s, nullptr, typename Backend::Options{}) {}
+    explicit PipelinedRunner(Size s) : OurRunner<P, Backend>(s, nullptr, typename Backend::Options{}, Params{}) {}
     ~PipelinedRunner() override
     {
         while (this->seg_->in_flight()) this->seg_->receive();
@@ -456,12 +460,22 @@ benchmark::internal::Benchmark* add_row(const std::string& name, Size s, RunnerF
 const RegistrationOrder foreground = RegistrationOrder::foreground;
 const RegistrationOrder raw_depth = RegistrationOrder::raw_depth;
 
+/// The default parameters (the spatial stage on where a policy fuses).
 template <class P, class Backend>
-RunnerFactory ours(const typename Backend::Options& options, const RegistrationOrder* registration = nullptr)
+RunnerFactory ours(const typename Backend::Options& options, const RegistrationOrder* registration = nullptr,
+                   const Params& params = Params{})
 {
-    return [options, registration](Size s) -> std::unique_ptr<FrameRunner> {
-        return std::make_unique<OurRunner<P, Backend>>(s, registration, options);
+    return [options, registration, params](Size s) -> std::unique_ptr<FrameRunner> {
+        return std::make_unique<OurRunner<P, Backend>>(s, registration, options, params);
     };
+}
+
+/// The defaults with the spatial stage off: each pixel's answer alone.
+Params per_pixel()
+{
+    Params p;
+    p.spatialWindow = 1;
+    return p;
 }
 
 /// The cost of registration against that of the depth mixture, on one
@@ -475,9 +489,9 @@ template <class Backend>
 void BM_RegistrationCost(benchmark::State& st, RegistrationOrder order, typename Backend::Options options)
 {
     const Size s{bench::W, bench::H};
-    OurRunner<Depth, Backend> depth(s, nullptr, options);
-    OurRunner<Fused, Backend> fused(s, nullptr, options);
-    OurRunner<Fused, Backend> registered(s, &order, options);
+    OurRunner<Depth, Backend> depth(s, nullptr, options, per_pixel());
+    OurRunner<Fused, Backend> fused(s, nullptr, options, per_pixel());
+    OurRunner<Fused, Backend> registered(s, &order, options, per_pixel());
     std::uint64_t i = 0;
     for (; i < warmup_frames(s.pixels()); ++i) {
         depth.frame(i);
@@ -537,6 +551,7 @@ void register_backend(const std::string& name, const typename Backend::Options& 
         add_row(name + "/depth", s, ours<Depth, Backend>(options));
         add_row(name + "/fused", s, ours<Fused, Backend>(options));
         add_row(name + "/full", s, ours<Fused, Backend>(options, &foreground));
+        add_row(name + "/full_per_pixel", s, ours<Fused, Backend>(options, &foreground, per_pixel()));
         add_row(name + "/full_raw_depth", s, ours<Fused, Backend>(options, &raw_depth));
     }
     add_row(name + "/fused_list1", Size{bench::W, bench::H}, ours<FusedList1, Backend>(options));
@@ -680,6 +695,10 @@ std::vector<std::pair<std::string, PairSpec>> register_pairs(const std::vector<S
             ours<Fused, ThreadedBackend>(all_threads, &foreground), mog2(true, false));
         add(s, "threaded_full_vs_mog2_colour_depth", {"threaded full pipeline", "MOG2 colour + depth", ""},
             ours<Fused, ThreadedBackend>(all_threads, &foreground), mog2(true, true));
+        // The spatial stage's cost: at most 15 % (issue 23), so >= 1 / 1.15.
+        add(s, "threaded_full_vs_full_per_pixel", {"threaded full pipeline", "the same, spatial stage off", ">= 0.87"},
+            ours<Fused, ThreadedBackend>(all_threads, &foreground),
+            ours<Fused, ThreadedBackend>(all_threads, &foreground, per_pixel()));
 #endif
 #ifdef RGBDGMM_HAVE_BACKEND_OPENCL
         // Masks alone, as MOG2 gives: each side downloads its masks only.

@@ -43,7 +43,7 @@ void BM_Mixture(benchmark::State& st, bool shadows)
     Result out = xcheck::make_result<P>(W, H);
     std::uint64_t n = 0;
     auto step = [&] {
-        const FrameParams fp = derive_frame_params(params, -1.0, n + 1);
+        const FrameParams fp = derive_frame_params(params, -1.0, n + 1, false);
         one_frame<P>(s, FrameInputs{f.colour(n), f.depth(n)}, fp, out);
         ++n;
     };

@@ -11,6 +11,9 @@ target_link_libraries(fusion_study PRIVATE rgbdgmm::rgbdgmm)
 
 # An OpenCV MOG2 loop with rgbdgmm's drop-in swapped in (rgbdgmm/opencv/subtractor.hpp).
 if(TARGET rgbdgmm::opencv)
+    # The spatial stage against cv::medianBlur on MOG2's masks (README, "The spatial stage").
+    add_executable(spatial_study spatial_study.cpp)
+    target_link_libraries(spatial_study PRIVATE rgbdgmm::rgbdgmm rgbdgmm::opencv)
     add_executable(opencv_dropin opencv_dropin.cpp)
     target_link_libraries(opencv_dropin PRIVATE rgbdgmm::opencv rgbdgmm::backends)
 endif()

@@ -4,7 +4,7 @@
 //                [--seeds N [--first-seed K] [--categories a,b,...] [--per-seed]]
 //                [--per-frame]
 //                [--depth-tb X] [--depth-var-init X] [--depth-var-min X]
-//                [--depth-var-max X] [--depth-noise X]
+//                [--depth-var-max X] [--depth-noise X] [--spatial K]
 //
 // Without --seeds it runs the built-in presets; with --seeds N, the
 // randomised family (synth/family.hpp) instead: every category from seeds
@@ -20,7 +20,9 @@
 // background, the unknown band and outside the ROI are not counted).
 // --per-frame adds, for the paper's two scenes, how per-frame F1 is spread
 // (the paper plots F1 frame by frame). The --depth-* options override the
-// depth mixture's defaults, to check them.
+// depth mixture's defaults, to check them. The fused columns are the rules'
+// per-pixel answers: the spatial stage is off unless --spatial K gives its
+// window (examples/spatial_study measures the stage itself).
 #include <rgbdgmm/eval/metrics.hpp>
 #include <rgbdgmm/fusion.hpp>
 #include <rgbdgmm/rgbdgmm.hpp>
@@ -59,7 +61,13 @@ struct Options {
     int first_seed = 1;
     bool per_seed = false;
     std::vector<std::string> categories = rgbdgmm::synth::family_categories();
-    rgbdgmm::Params params;
+    rgbdgmm::Params params = per_pixel();
+    static rgbdgmm::Params per_pixel()
+    {
+        rgbdgmm::Params p;
+        p.spatialWindow = 1;
+        return p;
+    }
 };
 
 std::vector<std::string> split(const std::string& s)
@@ -95,6 +103,7 @@ Options parse(int argc, char** argv)
         else if (a == "--depth-var-min") o.params.depth.varMin = std::stod(value());
         else if (a == "--depth-var-max") o.params.depth.varMax = std::stod(value());
         else if (a == "--depth-noise") o.params.depth.noiseCoefficient = std::stod(value());
+        else if (a == "--spatial") o.params.spatialWindow = std::stoi(value());
         else throw std::invalid_argument("unknown option " + a);
     }
     return o;

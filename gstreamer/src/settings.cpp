@@ -48,6 +48,7 @@ rgbdgmm::Params Settings::params() const
     p.colour.varThreshold = var_threshold;
     p.colour.detectShadows = detect_shadows;
     p.learningRate = learning_rate;
+    p.spatialWindow = spatial_window;
     return p;
 }
 
@@ -84,6 +85,15 @@ void install_properties(GObjectClass* klass, bool rgbd)
         klass, PROP_DETECT_SHADOWS,
         g_param_spec_boolean("detect-shadows", "Detect shadows",
                              "Colour mixture: recognise shadows, which then count as background in the mask", TRUE, live));
+    g_object_class_install_property(
+        klass, PROP_SPATIAL_WINDOW,
+        g_param_spec_int("spatial-window", "Spatial window",
+                         ("The spatial-coherence stage: each mask pixel takes the majority of its K x K "
+                          "neighbourhood (K odd, up to 15; 1 = off). 0: the element's default, " +
+                          std::to_string(rgbdgmm::rgbd_spatial_window) +
+                          " for rgbdgmmrgbd's fused masks, off for rgbdgmmsegment (whose masks equal OpenCV MOG2's)")
+                             .c_str(),
+                         G_MININT, G_MAXINT, 0, plain));
     g_object_class_install_property(
         klass, PROP_LEARNING_RATE,
         g_param_spec_double("learning-rate", "Learning rate",
@@ -146,6 +156,7 @@ void set_property(GObject* object, Settings& s, guint id, const GValue* value, G
     case PROP_VAR_THRESHOLD: s.var_threshold = g_value_get_double(value); break;
     case PROP_DETECT_SHADOWS: s.detect_shadows = g_value_get_boolean(value) != FALSE; break;
     case PROP_LEARNING_RATE: s.learning_rate = g_value_get_double(value); break;
+    case PROP_SPATIAL_WINDOW: s.spatial_window = g_value_get_int(value); break;
     case PROP_STATE_FILE: s.state_file = text(); break;
     case PROP_FUSION: s.fusion = text(); break;
     case PROP_CALIBRATION: s.calibration = text(); break;
@@ -168,6 +179,7 @@ void get_property(GObject* object, const Settings& s, guint id, GValue* value, G
     case PROP_VAR_THRESHOLD: g_value_set_double(value, s.var_threshold); break;
     case PROP_DETECT_SHADOWS: g_value_set_boolean(value, s.detect_shadows); break;
     case PROP_LEARNING_RATE: g_value_set_double(value, s.learning_rate); break;
+    case PROP_SPATIAL_WINDOW: g_value_set_int(value, s.spatial_window); break;
     case PROP_STATE_FILE: text(s.state_file); break;
     case PROP_FUSION: text(s.fusion); break;
     case PROP_CALIBRATION: text(s.calibration); break;
@@ -255,6 +267,8 @@ std::string live_difference(const Settings& s, const Settings& other)
         return differs("detect-shadows", yes_no(s.detect_shadows), yes_no(other.detect_shadows));
     if (s.learning_rate != other.learning_rate)
         return differs("learning-rate", number_text(s.learning_rate), number_text(other.learning_rate));
+    if (s.spatial_window != other.spatial_window)
+        return differs("spatial-window", std::to_string(s.spatial_window), std::to_string(other.spatial_window));
     return {};
 }
 

@@ -25,6 +25,7 @@ struct Settings {
     double var_threshold = 16.0;
     bool detect_shadows = true;
     double learning_rate = -1.0;
+    int spatial_window = 0;   ///< Params::spatialWindow: 0 = the element's default (5 for rgbdgmmrgbd, off for rgbdgmmsegment)
     std::string state_file;
     std::string fusion;       ///< rgbdgmmrgbd only; set to the default rule by the constructor
     std::string calibration;  ///< rgbdgmmrgbd only; empty = depth already registered to colour
@@ -35,8 +36,8 @@ struct Settings {
 
     Settings();
     /// The library's parameters: the defaults (the tool's, without --params)
-    /// with history for both mixtures and the colour mixture's varThreshold
-    /// and detectShadows from the properties.
+    /// with history for both mixtures, the colour mixture's varThreshold
+    /// and detectShadows, and the spatial window from the properties.
     rgbdgmm::Params params() const;
 };
 
@@ -53,6 +54,7 @@ enum PropertyId : guint {
     PROP_GROUP_SIZE,
     PROP_GROUP_TIMEOUT,
     PROP_GROUP_STREAMS,  // read-only
+    PROP_SPATIAL_WINDOW,
     PROP_FUSION,       // rgbdgmmrgbd only
     PROP_CALIBRATION,  // rgbdgmmrgbd only
 };

@@ -132,6 +132,10 @@ A refused call (TypeError, ValueError) leaves the model as it was.
         .def("setDetectShadows", locked<S>(&S::setDetectShadows), py::arg("detectShadows"))
         .def("getShadowValue", locked<S>(&S::getShadowValue))
         .def("setShadowValue", locked<S>(&S::setShadowValue), py::arg("value"))
+        .def("getSpatialWindow", locked<S>(&S::getSpatialWindow))
+        .def("setSpatialWindow", locked<S>(&S::setSpatialWindow), py::arg("window"),
+             "rgbdgmm's own: each mask pixel takes the majority of its window x window neighbourhood (odd, up to "
+             "15; ValueError otherwise). 1, the default: off, cv2's masks.")
         .def("getShadowThreshold", locked<S>(&S::getShadowThreshold))
         .def("setShadowThreshold", locked<S>(&S::setShadowThreshold), py::arg("threshold"))
         .def("clear", locked<S>(&S::clear), "Forgets the model: the next frame starts a new one.")

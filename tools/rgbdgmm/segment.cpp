@@ -40,6 +40,7 @@ struct SegmentOptions {
     int mosaic_every = 0;
     bool no_write = false, quiet = false;
     bool modality_given = false, fusion_given = false;
+    int spatial = 0;  ///< --spatial, 0 = not given (the parameters' spatialWindow)
     std::string ground_truth = "auto";
 };
 
@@ -48,7 +49,8 @@ SegmentOptions parse(int argc, char** argv)
     const Args a("segment", argc, argv, 2,
                  {{"input", true}, {"out", true}, {"backend", true}, {"modality", true}, {"mixtures", true},
                   {"fusion", true}, {"calibration", true}, {"params", true}, {"frames", true}, {"dump-state", true},
-                  {"no-write", false}, {"quiet", false}, {"mosaics", true}, {"video", true}, {"threads", true}, {"ground-truth", true}});
+                  {"no-write", false}, {"quiet", false}, {"mosaics", true}, {"video", true}, {"threads", true}, {"ground-truth", true},
+                  {"spatial", true}});
     SegmentOptions o;
     o.input = a.required("input");
     o.out = a.required("out");
@@ -72,6 +74,11 @@ SegmentOptions parse(int argc, char** argv)
         throw UsageError("segment: --fusion '" + o.spec.fusion + "': expected one of " + names);
     }
     o.spec.threads = a.integer("threads", 0, 0, 256);
+    if (a.has("spatial")) {
+        o.spatial = a.integer("spatial", 1, 1, RGBDGMM_SPATIAL_MAX_WINDOW);
+        if (o.spatial % 2 == 0)
+            throw UsageError("segment: --spatial " + std::to_string(o.spatial) + ": expected an odd window size (1 = off)");
+    }
     o.max_frames = a.integer("frames", 0, 1, 1 << 30);
     o.calibration = a.str("calibration");
     o.params_file = a.str("params");
@@ -160,6 +167,7 @@ int run_segment(int argc, char** argv)
         }
     SegmentOptions o = parse(argc, argv);
     if (!o.params_file.empty()) o.spec.params = read_params_file(o.params_file);
+    if (o.spatial != 0) o.spec.params.spatialWindow = o.spatial;
 
     std::error_code ec;
     if (!fs::exists(o.input, ec)) throw UsageError("segment: --input " + o.input.string() + ": no such file or folder");

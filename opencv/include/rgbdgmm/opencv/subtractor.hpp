@@ -323,6 +323,21 @@ public:
     }
     bool getDetectShadows() const override { return colour().detectShadows; }
     void setDetectShadows(bool detectShadows) override { colour().detectShadows = detectShadows; }
+    /// rgbdgmm's own, not MOG2's: the spatial-coherence stage's window
+    /// (Params::spatialWindow). 1, the default: off, MOG2's masks.
+    int getSpatialWindow() const { return spatial_window(core_.params_, false); }
+    void setSpatialWindow(int window)
+    {
+        Params p = core_.params_;
+        p.spatialWindow = window;
+        try {
+            validate(p);
+        } catch (const std::invalid_argument& e) {
+            throw std::invalid_argument("rgbdgmm: setSpatialWindow(" + std::to_string(window) +
+                                        ") refused, nothing changed: " + without_prefix(e.what()));
+        }
+        core_.params_ = p;
+    }
     int getShadowValue() const override { return colour().shadowValue; }
     void setShadowValue(int v) override { set_checked("setShadowValue", &MixtureParams::shadowValue, v, v); }
     double getShadowThreshold() const override { return colour().shadowThreshold; }
