@@ -427,7 +427,7 @@ struct OpenCLBackend {
             cl_event e = s.ev_download.get();
             opencl::check(clWaitForEvents(1, &e), "clWaitForEvents");
             // A synchronous frame was downloaded into `out` itself.
-            for_each_plane(out, [&](int k, PlaneSource source, auto& plane) {
+            for_each_plane(out, [&](int k, PlaneSource, auto& plane) {
                 const opencl::detail::Staged& from = s.out[static_cast<std::size_t>(k)];
                 if (!keeps(k, s.registered) || (k == plane::fused_mask && !downloads(s, k))) return;
                 if (!downloads(s, k))
