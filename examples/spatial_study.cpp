@@ -9,8 +9,9 @@
 // runs once through the scalar backend with the default fusion rule and the
 // stage off; the stage has no feedback into the model, so each window's
 // masks are the vote (rgbdgmm_spatial_rows, what the backends run) over
-// those per-pixel masks. Columns: the colour mask (the colour mixture is
-// MOG2's arithmetic), the same with cv::medianBlur, the same with the
+// those per-pixel masks, by each rule (Params::spatialKeep 4, the median,
+// and 1, the fused default). Columns: the colour mask (the colour mixture
+// is MOG2's arithmetic), the same with cv::medianBlur, the same with the
 // stage, and the fused mask without and with the stage. Colour masks are
 // made binary first (shadows count as background, as in the evaluation),
 // so the median and the vote see the same masks. F1 from counts summed
@@ -84,11 +85,11 @@ Mask binary(const Mask& m)
     return out;
 }
 
-Mask vote(const Mask& m, int width, int height, int window)
+Mask vote(const Mask& m, int width, int height, int window, int keep)
 {
     Mask out(m.size());
     std::vector<std::uint16_t> column(static_cast<std::size_t>(width));
-    rgbdgmm_spatial_rows(m.data(), out.data(), width, 0, height, 0, height, window / 2, column.data());
+    rgbdgmm_spatial_rows(m.data(), out.data(), width, 0, height, 0, height, window / 2, keep, column.data());
     return out;
 }
 
@@ -100,13 +101,17 @@ Mask median(const Mask& m, int width, int height, int window)
     return out;
 }
 
-// Columns: colour; per window its median and its vote; fused; per window the fused vote.
+// The vote's two rules (Params::spatialKeep): the median's and the fused default's.
+const int keeps[] = {rgbdgmm::median_spatial_keep, rgbdgmm::rgbd_spatial_keep};
+constexpr int keep_count = 2;
+// Columns: colour; per window cv::medianBlur and the vote by each rule;
+// fused; per window the fused vote by each rule.
 constexpr int colour_col = 0;
 int median_col(int k) { return 1 + k; }
-int vote_col(int k) { return 1 + window_count + k; }
-constexpr int fused_col = 1 + 2 * window_count;
-int fused_vote_col(int k) { return fused_col + 1 + k; }
-constexpr int column_count = fused_col + 1 + window_count;
+int vote_col(int k, int rule) { return 1 + window_count * (1 + rule) + k; }
+constexpr int fused_col = 1 + window_count * (1 + keep_count);
+int fused_vote_col(int k, int rule) { return fused_col + 1 + window_count * rule + k; }
+constexpr int column_count = fused_col + 1 + window_count * keep_count;
 
 double f1_of(const rgbdgmm::eval::Counts& c)
 {
@@ -145,9 +150,12 @@ std::vector<double> run_scene(const std::string& category, std::uint64_t seed, c
         eval[fused_col].add(i, r.fused_mask.data, f.ground_truth);
         for (int k = 0; k < window_count; ++k) {
             eval[static_cast<std::size_t>(median_col(k))].add(i, median(colour, w, h, windows[k]), f.ground_truth);
-            eval[static_cast<std::size_t>(vote_col(k))].add(i, vote(colour, w, h, windows[k]), f.ground_truth);
-            eval[static_cast<std::size_t>(fused_vote_col(k))].add(i, vote(r.fused_mask.data, w, h, windows[k]),
-                                                                  f.ground_truth);
+            for (int rule = 0; rule < keep_count; ++rule) {
+                eval[static_cast<std::size_t>(vote_col(k, rule))].add(i, vote(colour, w, h, windows[k], keeps[rule]),
+                                                                      f.ground_truth);
+                eval[static_cast<std::size_t>(fused_vote_col(k, rule))].add(
+                    i, vote(r.fused_mask.data, w, h, windows[k], keeps[rule]), f.ground_truth);
+            }
         }
     }
     std::vector<double> f1;
@@ -191,7 +199,8 @@ std::vector<double> run_wallflower(const std::string& dir)
     };
     std::vector<double> out{f1(mask)};
     for (int k = 0; k < window_count; ++k) out.push_back(f1(median(mask, w, h, windows[k])));
-    for (int k = 0; k < window_count; ++k) out.push_back(f1(vote(mask, w, h, windows[k])));
+    for (int rule = 0; rule < keep_count; ++rule)
+        for (int k = 0; k < window_count; ++k) out.push_back(f1(vote(mask, w, h, windows[k], keeps[rule])));
     return out;
 }
 
@@ -210,10 +219,12 @@ int main(int argc, char** argv)
         try {
             const std::vector<double> wf = run_wallflower(o.wallflower);
             std::printf("Wallflower WavingTrees (real video), frame 247, scalar backend.\n\n"
-                        "| window | colour | colour + median | colour + vote |\n|---|---|---|---|\n");
+                        "| window | colour | colour + cv::medianBlur | colour + vote, keep 4 | colour + vote, keep 1 |\n"
+                        "|---|---|---|---|---|\n");
             for (int k = 0; k < window_count; ++k)
-                std::printf("| %dx%d | %.3f | %.3f | %.3f |\n", windows[k], windows[k], wf[0],
-                            wf[static_cast<std::size_t>(1 + k)], wf[static_cast<std::size_t>(1 + window_count + k)]);
+                std::printf("| %dx%d | %.3f | %.3f | %.3f | %.3f |\n", windows[k], windows[k], wf[0],
+                            wf[static_cast<std::size_t>(1 + k)], wf[static_cast<std::size_t>(1 + window_count + k)],
+                            wf[static_cast<std::size_t>(1 + 2 * window_count + k)]);
         } catch (const std::exception& e) {
             std::fprintf(stderr, "spatial_study: --wallflower: %s\n", e.what());
             return 1;
@@ -245,34 +256,38 @@ int main(int argc, char** argv)
     };
     std::printf("F1 at %dx%d, randomised family, seeds %d-%d per category, scalar backend, default fusion rule.\n\n",
                 o.width, o.height, o.first_seed, o.first_seed + o.seeds - 1);
+    const int five = 1;  // windows[1]: the default window
     if (!o.per_window) {
-        std::printf("| category | fused | fused + vote 3x3 | fused + vote 5x5 (default) | fused + vote 7x7 | default gain mean / worst seed |"
-                    " colour | colour + median 5x5 | colour + vote 5x5 |\n|---|---|---|---|---|---|---|---|---|\n");
+        std::printf("| category | fused | fused + vote 5x5, keep 4 | fused + vote 5x5, keep 1 (default) | default gain mean / "
+                    "worst seed | colour | colour + cv::medianBlur 5x5 | colour + vote 5x5, keep 4 | colour + vote 5x5, keep 1 "
+                    "|\n|---|---|---|---|---|---|---|---|---|\n");
         for (std::size_t c = 0; c < f1.size(); ++c)
-            std::printf("| %s | %.3f | %.3f | %.3f | %.3f | %+.3f / %+.3f | %.3f | %.3f | %.3f |\n", o.categories[c].c_str(),
-                        mean(c, fused_col), mean(c, fused_vote_col(0)), mean(c, fused_vote_col(1)), mean(c, fused_vote_col(2)),
-                        mean(c, fused_vote_col(1)) - mean(c, fused_col), worst(c, fused_vote_col(1), fused_col),
-                        mean(c, colour_col), mean(c, median_col(1)), mean(c, vote_col(1)));
+            std::printf("| %s | %.3f | %.3f | %.3f | %+.3f / %+.3f | %.3f | %.3f | %.3f | %.3f |\n", o.categories[c].c_str(),
+                        mean(c, fused_col), mean(c, fused_vote_col(five, 0)), mean(c, fused_vote_col(five, 1)),
+                        mean(c, fused_vote_col(five, 1)) - mean(c, fused_col), worst(c, fused_vote_col(five, 1), fused_col),
+                        mean(c, colour_col), mean(c, median_col(five)), mean(c, vote_col(five, 0)),
+                        mean(c, vote_col(five, 1)));
         return 0;
     }
-    std::printf("Every window, mean over the categories (the category whose mean gains least in brackets):\n\n"
-                "| window | colour | colour + median | colour + vote | vote - median | fused | fused + vote | vote's gain |\n"
-                "|---|---|---|---|---|---|---|---|\n");
+    std::printf("Every window, mean over the categories; the fused default rule's gain, with the category whose mean "
+                "gains least:\n\n| window | colour | colour + cv::medianBlur | colour + vote, keep 4 | colour + vote, keep 1 "
+                "| fused | fused + vote, keep 4 | fused + vote, keep 1 | keep 1's gain (least) |\n"
+                "|---|---|---|---|---|---|---|---|---|\n");
     for (int k = 0; k < window_count; ++k) {
-        double colour = 0, med = 0, vot = 0, fused = 0, fvote = 0, least = 1.0;
+        std::vector<double> m(column_count, 0.0);
+        double least = 1.0;
         std::size_t least_at = 0;
-        const double n = static_cast<double>(f1.size());
         for (std::size_t c = 0; c < f1.size(); ++c) {
-            colour += mean(c, colour_col) / n;
-            med += mean(c, median_col(k)) / n;
-            vot += mean(c, vote_col(k)) / n;
-            fused += mean(c, fused_col) / n;
-            fvote += mean(c, fused_vote_col(k)) / n;
-            const double gain = mean(c, fused_vote_col(k)) - mean(c, fused_col);
+            for (int col = 0; col < column_count; ++col)
+                m[static_cast<std::size_t>(col)] += mean(c, col) / static_cast<double>(f1.size());
+            const double gain = mean(c, fused_vote_col(k, 1)) - mean(c, fused_col);
             if (gain < least) least = gain, least_at = c;
         }
-        std::printf("| %dx%d | %.3f | %.3f | %.3f | %+.4f | %.3f | %.3f | %+.3f (%s %+.3f) |\n", windows[k], windows[k],
-                    colour, med, vot, vot - med, fused, fvote, fvote - fused, o.categories[least_at].c_str(), least);
+        auto at = [&](int col) { return m[static_cast<std::size_t>(col)]; };
+        std::printf("| %dx%d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %+.3f (%s %+.3f) |\n", windows[k], windows[k],
+                    at(colour_col), at(median_col(k)), at(vote_col(k, 0)), at(vote_col(k, 1)), at(fused_col),
+                    at(fused_vote_col(k, 0)), at(fused_vote_col(k, 1)), at(fused_vote_col(k, 1)) - at(fused_col),
+                    o.categories[least_at].c_str(), least);
     }
     return 0;
 }

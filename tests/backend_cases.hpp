@@ -202,12 +202,14 @@ State crafted_state(int w, int h)
 }
 
 /// Frame constants with extreme values, cycling with the frame number; the
-/// spatial stage off, 3x3, 5x5, 7x7 and at its largest window in turn.
+/// spatial stage off, 3x3, 5x5, 7x7 and at its largest window in turn, with
+/// every rule from 1 to 7 eighths.
 inline FrameParams adversarial_params(int n)
 {
     FrameParams fp = derive_frame_params(Params{}, -1.0, static_cast<std::uint64_t>(n) + 1, false);
     const int radii[] = {0, 1, 2, 3, RGBDGMM_SPATIAL_MAX_WINDOW / 2};
     fp.spatial_radius = radii[n % 5];
+    fp.spatial_keep = 1 + n % 7;
     auto both = [&](auto&& f) {
         f(fp.colour);
         f(fp.depth);

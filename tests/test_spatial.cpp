@@ -1,5 +1,6 @@
 // tests/test_spatial.cpp - the spatial-coherence stage (kernel/spatial.h):
-// the box count against a direct count of every window, bands cut at every
+// the box count against a direct count of every window (and the rule: keep
+// foreground above an eighth of the window, make it above a half), bands cut at every
 // row, the stream edges, k = 1, constant frames, and the stage through the
 // front end (its defaults and its refusals). The backends' byte equality
 // with it on is in the cross-checks (backend_cases.hpp's adversarial frames).
@@ -31,7 +32,7 @@ Mask random_mask(int width, int height, std::uint32_t seed, int foreground_perce
 }
 
 /// The vote counted window by window: what the box count must give.
-Mask direct_vote(const Mask& src, int width, int top, int bottom, int r)
+Mask direct_vote(const Mask& src, int width, int top, int bottom, int r, int keep)
 {
     Mask out = src;
     for (int y = top; y < bottom; ++y)
@@ -46,18 +47,18 @@ Mask direct_vote(const Mask& src, int width, int top, int bottom, int r)
                 }
             const std::uint8_t centre = src[static_cast<std::size_t>(y) * width + x];
             std::uint8_t v = centre;
-            if (2 * count > area) v = 255;
-            else if (2 * count < area && centre == 255) v = 0;
+            if (centre == 255) v = count * 8 > keep * area ? 255 : 0;
+            else if (count * 2 > area) v = 255;
             out[static_cast<std::size_t>(y) * width + x] = v;
         }
     return out;
 }
 
 /// The stage over rows [y0, y1) of the image [top, bottom), into `dst`.
-void box_vote(const Mask& src, Mask& dst, int width, int top, int bottom, int y0, int y1, int r)
+void box_vote(const Mask& src, Mask& dst, int width, int top, int bottom, int y0, int y1, int r, int keep = 1)
 {
     std::vector<std::uint16_t> column(static_cast<std::size_t>(width), 0xffff);  // scratch: any content
-    rgbdgmm_spatial_rows(src.data(), dst.data(), width, top, bottom, y0, y1, r, column.data());
+    rgbdgmm_spatial_rows(src.data(), dst.data(), width, top, bottom, y0, y1, r, keep, column.data());
 }
 
 }  // namespace
@@ -68,14 +69,15 @@ TEST_CASE("the spatial stage's box count equals a direct count of every window, 
     std::uint32_t seed = 11u;
     for (const auto& size : sizes)
         for (int r = 0; r <= RGBDGMM_SPATIAL_MAX_WINDOW / 2; ++r)
-            for (int percent : {0, 30, 50, 70, 100}) {
-                const int w = size[0], h = size[1];
-                const Mask src = random_mask(w, h, ++seed, percent);
-                Mask got(src.size(), 1);
-                box_vote(src, got, w, 0, h, 0, h, r);
-                INFO(w << "x" << h << " radius " << r << " foreground " << percent << "%");
-                CHECK(got == direct_vote(src, w, 0, h, r));
-            }
+            for (int percent : {0, 15, 30, 50, 70, 100})
+                for (int keep : {1, 2, 4, 7}) {
+                    const int w = size[0], h = size[1];
+                    const Mask src = random_mask(w, h, ++seed, percent);
+                    Mask got(src.size(), 1);
+                    box_vote(src, got, w, 0, h, 0, h, r, keep);
+                    INFO(w << "x" << h << " radius " << r << " keep " << keep << " foreground " << percent << "%");
+                    CHECK(got == direct_vote(src, w, 0, h, r, keep));
+                }
 }
 
 TEST_CASE("the spatial stage gives the same bytes for bands cut at every row")
@@ -123,34 +125,54 @@ TEST_CASE("a 1x1 window is no stage; constant frames stay as they are")
     Mask got(src.size());
     box_vote(src, got, w, 0, h, 0, h, 0);
     CHECK(got == src);
-    for (std::uint8_t value : {0, 255, 127}) {
-        const Mask flat(static_cast<std::size_t>(w) * h, value);
-        for (int r : {1, 3, 7}) {
-            Mask out(flat.size(), 1);
-            box_vote(flat, out, w, 0, h, 0, h, r);
-            INFO("value " << int(value) << " radius " << r);
-            CHECK(out == flat);
-        }
+    for (int keep = 1; keep <= 7; ++keep) {
+        box_vote(src, got, w, 0, h, 0, h, 0, keep);
+        CHECK(got == src);
     }
+    for (std::uint8_t value : {0, 255, 127})
+        for (int keep : {1, 4, 7}) {
+            const Mask flat(static_cast<std::size_t>(w) * h, value);
+            for (int r : {1, 3, 7}) {
+                Mask out(flat.size(), 1);
+                box_vote(flat, out, w, 0, h, 0, h, r, keep);
+                INFO("value " << int(value) << " radius " << r << " keep " << keep);
+                CHECK(out == flat);
+            }
+        }
 }
 
-TEST_CASE("a speck vanishes, a pinhole closes, a straight edge stays")
+TEST_CASE("keep = 1: specks vanish, a pinhole closes; a corner and a one-pixel line stay, which a median erodes")
 {
-    const int w = 9, h = 9;
-    Mask speck(static_cast<std::size_t>(w) * h, 0);
-    speck[4 * w + 4] = 255;
-    Mask out(speck.size());
-    box_vote(speck, out, w, 0, h, 0, h, 1);
-    CHECK(out == Mask(speck.size(), 0));
-    Mask pinhole(speck.size(), 255);
-    pinhole[4 * w + 4] = 0;
+    const int w = 11, h = 11;
+    const std::size_t n = static_cast<std::size_t>(w) * h;
+    auto at = [&](Mask& m, int x, int y) -> std::uint8_t& { return m[static_cast<std::size_t>(y) * w + x]; };
+    Mask out(n);
+    Mask speck(n, 0);
+    at(speck, 5, 5) = at(speck, 6, 5) = at(speck, 5, 6) = 255;  // 3 of 25: not more than an eighth of 5x5
+    box_vote(speck, out, w, 0, h, 0, h, 2);
+    CHECK(out == Mask(n, 0));
+    Mask pinhole(n, 255);
+    at(pinhole, 5, 5) = 0;
     box_vote(pinhole, out, w, 0, h, 0, h, 1);
-    CHECK(out == Mask(speck.size(), 255));
-    Mask half(speck.size(), 0);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < 4; ++x) half[static_cast<std::size_t>(y) * w + x] = 255;
-    box_vote(half, out, w, 0, h, 0, h, 2);
-    CHECK(out == half);
+    CHECK(out == Mask(n, 255));
+    Mask line(n, 0);
+    for (int y = 0; y < h; ++y) at(line, 5, y) = 255;
+    for (int r : {1, 2, 3}) {
+        box_vote(line, out, w, 0, h, 0, h, r);
+        INFO("radius " << r);
+        CHECK(out == line);
+    }
+    Mask corner(n, 0);  // a square object, its corner at (5, 5)
+    for (int y = 0; y <= 5; ++y)
+        for (int x = 0; x <= 5; ++x) at(corner, x, y) = 255;
+    box_vote(corner, out, w, 0, h, 0, h, 2);
+    CHECK(out == corner);
+    // keep = 4, the median: the line goes, and the corner loses its tip.
+    box_vote(line, out, w, 0, h, 0, h, 2, 4);
+    CHECK(out == Mask(n, 0));
+    box_vote(corner, out, w, 0, h, 0, h, 2, 4);
+    CHECK(at(out, 5, 5) == 0);
+    CHECK(at(out, 4, 4) == 255);
 }
 
 namespace {
@@ -183,6 +205,8 @@ TEST_CASE("spatialWindow's default: the RGB-D window where colour and depth are 
 {
     CHECK(spatial_window(Params{}, true) == rgbd_spatial_window);
     CHECK(spatial_window(Params{}, false) == 1);
+    CHECK(spatial_keep(Params{}, true) == rgbd_spatial_keep);
+    CHECK(spatial_keep(Params{}, false) == median_spatial_keep);
     CHECK(run_masks<RgbdPolicy>(Params{}) == run_masks<RgbdPolicy>(with_window(rgbd_spatial_window)));
     CHECK(run_masks<ColourPolicy>(Params{}) == run_masks<ColourPolicy>(with_window(1)));
     // The stage changes something on this scene (else the two checks above prove nothing).
@@ -197,7 +221,7 @@ TEST_CASE("the front end's spatial stage is the vote over the per-pixel answer o
     REQUIRE(plain.size() == voted.size());
     for (std::size_t n = 0; n < plain.size(); ++n) {
         INFO("frame " << n);
-        CHECK(voted[n] == direct_vote(plain[n], 48, 0, 36, 3));
+        CHECK(voted[n] == direct_vote(plain[n], 48, 0, 36, 3, rgbd_spatial_keep));
     }
 }
 
@@ -209,4 +233,25 @@ TEST_CASE("spatialWindow other than 0 or an odd size up to 15 is refused, naming
                              doctest::Contains("spatialWindow"), std::invalid_argument);
     }
     for (int good : {0, 1, 3, 15}) CHECK_NOTHROW((Segmenter<RgbdPolicy, ScalarBackend>(8, 8, with_window(good))));
+    for (int bad : {-1, 8, 100}) {
+        Params p;
+        p.spatialKeep = bad;
+        INFO("spatialKeep = " << bad);
+        CHECK_THROWS_WITH_AS((Segmenter<RgbdPolicy, ScalarBackend>(8, 8, p)), doctest::Contains("spatialKeep"),
+                             std::invalid_argument);
+    }
+}
+
+TEST_CASE("a colour policy with the stage switched on votes by the median rule unless told otherwise")
+{
+    const std::vector<Mask> plain = run_masks<ColourPolicy>(with_window(1));
+    Params thin = with_window(5);
+    thin.spatialKeep = 1;
+    const std::vector<Mask> median = run_masks<ColourPolicy>(with_window(5));
+    const std::vector<Mask> lenient = run_masks<ColourPolicy>(thin);
+    for (std::size_t n = 0; n < plain.size(); ++n) {
+        INFO("frame " << n);
+        CHECK(median[n] == direct_vote(plain[n], 48, 0, 36, 2, median_spatial_keep));
+        CHECK(lenient[n] == direct_vote(plain[n], 48, 0, 36, 2, 1));
+    }
 }

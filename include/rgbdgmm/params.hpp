@@ -71,23 +71,41 @@ struct Params {
     /// AugmentedBgrd: millimetres -> 4th channel; 255/8000 maps the Kinect's
     /// range onto one byte, like the paper's 4-byte pixels.
     double augmentedDepthScale = 255.0 / 8000.0;
-    /// The spatial-coherence stage (kernel/spatial.h) on the final mask: each
-    /// pixel takes the majority of its spatialWindow x spatialWindow
-    /// neighbourhood. 1 = off (each pixel decided alone, as MOG2); odd sizes
-    /// up to 15; 0 = the policy's default: rgbd_spatial_window where colour
-    /// and depth are fused, off where there is one mixture (so a colour
-    /// policy's masks equal MOG2's).
+    /// The spatial-coherence stage (kernel/spatial.h) on the final mask: a
+    /// vote over each pixel's spatialWindow x spatialWindow window. 1 = off
+    /// (each pixel decided alone, as MOG2); odd sizes up to 15; 0 = the
+    /// policy's default: rgbd_spatial_window where colour and depth are
+    /// fused, off where there is one mixture (so a colour policy's masks
+    /// equal MOG2's).
     int spatialWindow = 0;
+    /// The vote's rule: foreground stays foreground while more than
+    /// spatialKeep eighths of its window are foreground (anything else
+    /// becomes foreground above half). 4: the strict majority both ways, a
+    /// binary median; 1: lines one pixel wide and corners stay. 1 to 7; 0 =
+    /// the policy's default: 1 where colour and depth are fused, else 4.
+    int spatialKeep = 0;
 };
 
-/// The window of the spatial stage for fused RGB-D results by default.
+/// The spatial stage's window and rule for fused RGB-D results by default
+/// (examples/spatial_study: on the synthetic family the lenient rule gains
+/// most where objects are thin; a median erodes them).
 inline constexpr int rgbd_spatial_window = 5;
+inline constexpr int rgbd_spatial_keep = 1;
+/// The rule where there is one mixture: the median, which real video with
+/// moving background (waving trees) favours.
+inline constexpr int median_spatial_keep = 4;
 
-/// The spatial window `p` asks for, for a policy that fuses (`fuses`) or not.
+/// The spatial window and rule `p` asks for, for a policy that fuses
+/// (`fuses`) or not.
 inline int spatial_window(const Params& p, bool fuses)
 {
     if (p.spatialWindow != 0) return p.spatialWindow;
     return fuses ? rgbd_spatial_window : 1;
+}
+inline int spatial_keep(const Params& p, bool fuses)
+{
+    if (p.spatialKeep != 0) return p.spatialKeep;
+    return fuses ? rgbd_spatial_keep : median_spatial_keep;
 }
 
 /// Upper bounds of the accepted parameters: far beyond any real use, and low
@@ -176,6 +194,8 @@ inline void validate(const Params& p)
     detail::require_float_in(p.augmentedDepthScale, 0.0, max_augmented_depth_scale, true, "augmentedDepthScale");
     detail::require(p.spatialWindow == 0 || (p.spatialWindow % 2 == 1 && p.spatialWindow <= RGBDGMM_SPATIAL_MAX_WINDOW),
                     "spatialWindow", "0 (the policy's default), 1 (off) or an odd size up to 15", p.spatialWindow);
+    detail::require(p.spatialKeep >= 0 && p.spatialKeep <= 7, "spatialKeep", "0 (the policy's default) or 1 to 7 eighths",
+                    p.spatialKeep);
 }
 
 /// Everything the per-pixel arithmetic reads for one frame.
@@ -184,6 +204,7 @@ struct FrameParams {
     rgbdgmm_mixture_params depth;
     float augmented_depth_scale;
     int spatial_radius;  ///< the spatial stage's window is 2 r + 1 pixels wide; 0 = no stage
+    int spatial_keep;    ///< its rule: foreground stays above this many eighths of the window
 };
 
 /// The learning rate of frame number `frame` (1 for the first frame since the
@@ -230,6 +251,7 @@ inline FrameParams derive_frame_params(const Params& p, double learning_rate, st
     f.depth = derive(p.depth, learning_rate, frame);
     f.augmented_depth_scale = static_cast<float>(p.augmentedDepthScale);
     f.spatial_radius = spatial_window(p, fuses) / 2;
+    f.spatial_keep = spatial_keep(p, fuses);
     return f;
 }
 

@@ -150,5 +150,6 @@ RGBDGMM_KERNEL(spatial_stage, RGBDGMM_SPATIAL_STAGE)
 {
     const int b = RGBDGMM_ITEM(), k = b % per_stream, top = b / per_stream * stream_rows;
     if (b < items) rgbdgmm_spatial_rows(answer, fused, width, top, top + stream_rows, top + (int)((long)stream_rows * k / per_stream),
-                                        top + (int)((long)stream_rows * (k + 1) / per_stream), radius, column + b * width);
+                                        top + (int)((long)stream_rows * (k + 1) / per_stream), radius, keep,
+                                        column + b * width);
 }

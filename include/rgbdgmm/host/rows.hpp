@@ -264,14 +264,15 @@ void output_rows(State& s, const FrameInputs& in, Result& out, FusionDepth from,
 }
 
 /// The spatial stage on rows [y0, y1) of the image of rows [top, bottom)
-/// (a stream's), from the answer into fused_mask. Reads the answer's rows
-/// up to `radius` beyond the band: every row of the image must be decided first.
+/// (a stream's), from the answer into fused_mask, with fp's window and rule.
+/// Reads the answer's rows up to the window's radius beyond the band: every row of the image must be decided first.
 template <class P>
-void spatial_rows(const Answer<P>& answer, Result& out, int radius, int top, int bottom, int y0, int y1)
+void spatial_rows(const Answer<P>& answer, Result& out, const FrameParams& fp, int top, int bottom, int y0, int y1)
 {
     const int width = out.fused_mask.width;
     std::vector<std::uint16_t> column(static_cast<std::size_t>(width));
-    rgbdgmm_spatial_rows(answer.plane(out), out.fused_mask.data.data(), width, top, bottom, y0, y1, radius, column.data());
+    rgbdgmm_spatial_rows(answer.plane(out), out.fused_mask.data.data(), width, top, bottom, y0, y1, fp.spatial_radius,
+                         fp.spatial_keep, column.data());
 }
 
 /// The mixture stages on rows [y0, y1), for inputs whose colour and depth

@@ -61,7 +61,7 @@ struct ScalarBackend {
                                      y0, y0 + rows);
             if (answer_.spatial())
                 for (int y0 = 0; y0 < height_; y0 += rows)
-                    host::spatial_rows<P>(answer_, out, fp.spatial_radius, y0, y0 + rows, y0, y0 + rows);
+                    host::spatial_rows<P>(answer_, out, fp, y0, y0 + rows, y0, y0 + rows);
         }
 
         State state_;

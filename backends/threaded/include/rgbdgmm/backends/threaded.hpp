@@ -304,7 +304,7 @@ struct ThreadedBackend {
             if (answer_.spatial()) {
                 const int rows = height_ / streams_;
                 on_stream_bands([&](int s, int y0, int y1) {
-                    host::spatial_rows<P>(answer_, out, fp.spatial_radius, s * rows, (s + 1) * rows, y0, y1);
+                    host::spatial_rows<P>(answer_, out, fp, s * rows, (s + 1) * rows, y0, y1);
                 });
             }
         }

@@ -301,7 +301,7 @@ struct OpenCLBackend {
             run<opencl::stage::spatial_stage>({round_up(static_cast<std::size_t>(bands), 64), &s.ev_compute}, answer,
                                               s.device(plane::fused_mask), spatial_column_.get(), cl_int(width_),
                                               cl_int(height_ / streams_), cl_int(spatial_per_stream_),
-                                              cl_int(fp.spatial_radius), cl_int(bands));
+                                              cl_int(fp.spatial_radius), cl_int(fp.spatial_keep), cl_int(bands));
         }
         /// Downloads every output of the slot once the frame is computed,
         /// into its staging or straight into s.direct's planes.

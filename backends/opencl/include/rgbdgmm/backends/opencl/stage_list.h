@@ -42,7 +42,7 @@
  * stream's rows, each with its row of `column` scratch. */
 #define RGBDGMM_SPATIAL_STAGE(P, G, V)                                                                          \
     P(G(const uchar), answer) P(G(uchar), fused) P(G(ushort), column) P(V(int), width) P(V(int), stream_rows) \
-    P(V(int), per_stream) P(V(int), radius)
+    P(V(int), per_stream) P(V(int), radius) P(V(int), keep)
 
 /* Registration (kernel/registration.h): items = depth pixels (sample, claim),
  * depth rows (row_range), bands (nearest) or colour pixels (resolve). */
