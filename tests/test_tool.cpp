@@ -280,6 +280,45 @@ TEST_CASE("tool: errors give one line on stderr and a non-zero status")
     CHECK(!fs::exists(scratch() / "err" / "timing.json"));
 }
 
+TEST_CASE("tool: --spatial and --spatial-keep, and their params keys; the fused default is 5x5, keep 1, rgb's off")
+{
+    const fs::path in = sbm_scene();
+    auto masks = [&](const std::string& name, const std::string& options) {
+        const fs::path out = scratch() / ("spatial_" + name);
+        const Run r = tool("segment --quiet --input '" + in.string() + "' --out '" + out.string() + "' " + options);
+        INFO(r.err);
+        REQUIRE(r.status == 0);
+        std::string all;
+        for (int n = 0; n < 24; ++n) {
+            char file[32];
+            std::snprintf(file, sizeof file, "bin%06d.png", n);
+            all += read_text(out / file);
+        }
+        return all;
+    };
+    const fs::path keys = scratch() / "spatial.yml";
+    std::ofstream(keys) << "%YAML:1.0\n---\nspatialWindow: 7\nspatialKeep: 4\n";
+    CHECK(masks("default", "") == masks("explicit", "--spatial 5 --spatial-keep 1"));
+    CHECK(masks("default", "") != masks("off", "--spatial 1"));
+    CHECK(masks("keys", "--params '" + keys.string() + "'") == masks("flags", "--spatial 7 --spatial-keep 4"));
+    CHECK(masks("keys", "--params '" + keys.string() + "'") != masks("default", ""));
+    CHECK(masks("rgb", "--modality rgb") == masks("rgb_off", "--modality rgb --spatial 1"));
+    CHECK(masks("rgb", "--modality rgb") != masks("rgb_on", "--modality rgb --spatial 5"));
+
+    const std::string seg = "segment --input '" + in.string() + "' --out '" + (scratch() / "err").string() + "' ";
+    for (const std::string& bad : {"--spatial 4", "--spatial 17", "--spatial-keep 0", "--spatial-keep 8"}) {
+        const Run r = tool(seg + bad);
+        INFO(bad << ": " << r.err);
+        CHECK(r.status == 2);
+        CHECK(r.err.find(bad.substr(0, bad.find(' '))) != std::string::npos);
+    }
+    const fs::path even = scratch() / "even.yml";
+    std::ofstream(even) << "%YAML:1.0\n---\nspatialWindow: 6\n";
+    const Run r = tool(seg + "--params '" + even.string() + "'");
+    CHECK(r.status == 2);
+    CHECK(r.err.find("spatialWindow") != std::string::npos);
+}
+
 TEST_CASE("tool: a good params file and an identity calibration are accepted")
 {
     const fs::path in = sbm_scene();

@@ -49,6 +49,7 @@ rgbdgmm::Params Settings::params() const
     p.colour.detectShadows = detect_shadows;
     p.learningRate = learning_rate;
     p.spatialWindow = spatial_window;
+    p.spatialKeep = spatial_keep;
     return p;
 }
 
@@ -88,11 +89,18 @@ void install_properties(GObjectClass* klass, bool rgbd)
     g_object_class_install_property(
         klass, PROP_SPATIAL_WINDOW,
         g_param_spec_int("spatial-window", "Spatial window",
-                         ("The spatial-coherence stage: each mask pixel takes the majority of its K x K "
-                          "neighbourhood (K odd, up to 15; 1 = off). 0: the element's default, " +
+                         ("The spatial-coherence stage: a vote over each mask pixel's K x K window (K odd, up to "
+                          "15; 1 = off). 0: the element's default, " +
                           std::to_string(rgbdgmm::rgbd_spatial_window) +
                           " for rgbdgmmrgbd's fused masks, off for rgbdgmmsegment (whose masks equal OpenCV MOG2's)")
                              .c_str(),
+                         G_MININT, G_MAXINT, 0, plain));
+    g_object_class_install_property(
+        klass, PROP_SPATIAL_KEEP,
+        g_param_spec_int("spatial-keep", "Spatial keep",
+                         "The vote's rule: foreground stays while more than N eighths of its window are foreground "
+                         "(anything becomes foreground above half); 4: a binary median, 1: one-pixel lines and "
+                         "corners stay; 1 to 7. 0: the element's default, 1 for rgbdgmmrgbd, 4 for rgbdgmmsegment",
                          G_MININT, G_MAXINT, 0, plain));
     g_object_class_install_property(
         klass, PROP_LEARNING_RATE,
@@ -157,6 +165,7 @@ void set_property(GObject* object, Settings& s, guint id, const GValue* value, G
     case PROP_DETECT_SHADOWS: s.detect_shadows = g_value_get_boolean(value) != FALSE; break;
     case PROP_LEARNING_RATE: s.learning_rate = g_value_get_double(value); break;
     case PROP_SPATIAL_WINDOW: s.spatial_window = g_value_get_int(value); break;
+    case PROP_SPATIAL_KEEP: s.spatial_keep = g_value_get_int(value); break;
     case PROP_STATE_FILE: s.state_file = text(); break;
     case PROP_FUSION: s.fusion = text(); break;
     case PROP_CALIBRATION: s.calibration = text(); break;
@@ -180,6 +189,7 @@ void get_property(GObject* object, const Settings& s, guint id, GValue* value, G
     case PROP_DETECT_SHADOWS: g_value_set_boolean(value, s.detect_shadows); break;
     case PROP_LEARNING_RATE: g_value_set_double(value, s.learning_rate); break;
     case PROP_SPATIAL_WINDOW: g_value_set_int(value, s.spatial_window); break;
+    case PROP_SPATIAL_KEEP: g_value_set_int(value, s.spatial_keep); break;
     case PROP_STATE_FILE: text(s.state_file); break;
     case PROP_FUSION: text(s.fusion); break;
     case PROP_CALIBRATION: text(s.calibration); break;
@@ -269,6 +279,8 @@ std::string live_difference(const Settings& s, const Settings& other)
         return differs("learning-rate", number_text(s.learning_rate), number_text(other.learning_rate));
     if (s.spatial_window != other.spatial_window)
         return differs("spatial-window", std::to_string(s.spatial_window), std::to_string(other.spatial_window));
+    if (s.spatial_keep != other.spatial_keep)
+        return differs("spatial-keep", std::to_string(s.spatial_keep), std::to_string(other.spatial_keep));
     return {};
 }
 

@@ -26,6 +26,7 @@ struct Settings {
     bool detect_shadows = true;
     double learning_rate = -1.0;
     int spatial_window = 0;   ///< Params::spatialWindow: 0 = the element's default (5 for rgbdgmmrgbd, off for rgbdgmmsegment)
+    int spatial_keep = 0;     ///< Params::spatialKeep: 0 = the element's default (1 for rgbdgmmrgbd, 4 for rgbdgmmsegment)
     std::string state_file;
     std::string fusion;       ///< rgbdgmmrgbd only; set to the default rule by the constructor
     std::string calibration;  ///< rgbdgmmrgbd only; empty = depth already registered to colour
@@ -37,7 +38,8 @@ struct Settings {
     Settings();
     /// The library's parameters: the defaults (the tool's, without --params)
     /// with history for both mixtures, the colour mixture's varThreshold
-    /// and detectShadows, and the spatial window from the properties.
+    /// and detectShadows, and the spatial stage's window and rule from the
+    /// properties.
     rgbdgmm::Params params() const;
 };
 
@@ -55,6 +57,7 @@ enum PropertyId : guint {
     PROP_GROUP_TIMEOUT,
     PROP_GROUP_STREAMS,  // read-only
     PROP_SPATIAL_WINDOW,
+    PROP_SPATIAL_KEEP,
     PROP_FUSION,       // rgbdgmmrgbd only
     PROP_CALIBRATION,  // rgbdgmmrgbd only
 };

@@ -485,6 +485,30 @@ TEST_CASE("gstreamer: rgbdgmmrgbd gives the tool's fused masks, default fusion o
     }
 }
 
+TEST_CASE("gstreamer: spatial-window and spatial-keep give the tool's --spatial and --spatial-keep masks")
+{
+    const struct {
+        std::string properties, options;
+    } cases[] = {{"spatial-window=1", "--spatial 1"}, {"spatial-window=7 spatial-keep=4", "--spatial 7 --spatial-keep 4"}};
+    std::vector<fs::path> outs;
+    for (const auto& c : cases) {
+        CAPTURE(c.properties);
+        const fs::path out = scratch() / ("gst_spatial_" + std::to_string(outs.size()));
+        const Run r = gst_launch(rgbd_pipeline(sequence(), out, c.properties));
+        INFO(r.err);
+        REQUIRE(r.status == 0);
+        const fs::path expected = scratch() / ("tool_spatial_" + std::to_string(outs.size()));
+        const Run t = tool("segment --quiet --input " + q(sequence()) + " --out " + q(expected) + " " + c.options);
+        INFO(t.err);
+        REQUIRE(t.status == 0);
+        check_same_masks(expected, out);
+        outs.push_back(out);
+    }
+    // The control: each differs from the default (5x5, keep 1), so neither property was ignored.
+    const fs::path defaults = tool_masks(sequence(), "scalar", "fused");
+    for (const fs::path& out : outs) CHECK(masks_differ(defaults, out));
+}
+
 TEST_CASE("gstreamer: rgbdgmmrgbd with a calibration registers depth as the tool does")
 {
     const fs::path seq = write_unregistered_sequence("seq_unregistered");
@@ -620,6 +644,8 @@ TEST_CASE("gstreamer: bad properties, caps, files and sizes are errors on the bu
     check_refused(colour + " ! rgbdgmmsegment history=0" + segment_to, "history = 0");
     check_refused(colour + " ! rgbdgmmsegment var-threshold=-1" + segment_to, "var-threshold = -1");
     check_refused(colour + " ! rgbdgmmsegment learning-rate=2" + segment_to, "learning-rate = 2");
+    check_refused(colour + " ! rgbdgmmsegment spatial-window=4" + segment_to, "spatialWindow = 4");
+    check_refused(colour + " ! rgbdgmmsegment spatial-keep=8" + segment_to, "spatialKeep = 8");
     const fs::path junk = scratch() / "junk.bin";
     std::ofstream(junk) << "not a state";
     check_refused(colour + " ! rgbdgmmsegment state-file=" + q(junk) + segment_to, "state-file");

@@ -80,11 +80,14 @@ void bind_params(py::module_& m)
     py::class_<Params>(m, "Params", R"doc(
 The RGB-D subtractor's parameters: colour (MOG2's defaults), depth (the depth
 defaults: varInit 400, varMax 2500, no shadows, the Kinect noise model),
-learningRate, augmentedDepthScale, spatialWindow (the spatial-coherence stage:
-each mask pixel takes the majority of its spatialWindow x spatialWindow
-neighbourhood; odd, up to 15; 1 = off; 0, the default = 5 for the RGB-D
-subtractor's fused masks, off for the MOG2 drop-in, whose masks equal
-OpenCV's). Edit in place: p.colour.varThreshold = 25.
+learningRate, augmentedDepthScale, spatialWindow and spatialKeep (the
+spatial-coherence stage: a vote over each mask pixel's spatialWindow x
+spatialWindow window, odd up to 15, 1 = off; foreground stays while more than
+spatialKeep eighths of it are foreground, anything becomes foreground above
+half: 4 is a binary median, 1 keeps one-pixel lines and corners; 0, the
+defaults: window 5, keep 1 for the RGB-D subtractor's fused masks, off for
+the MOG2 drop-in, whose masks equal OpenCV's). Edit in place:
+p.colour.varThreshold = 25.
 )doc")
         .def(py::init<>())
         .def_readwrite("colour", &Params::colour)
@@ -92,13 +95,15 @@ OpenCV's). Edit in place: p.colour.varThreshold = 25.
         .def_readwrite("learningRate", &Params::learningRate)
         .def_readwrite("augmentedDepthScale", &Params::augmentedDepthScale)
         .def_readwrite("spatialWindow", &Params::spatialWindow)
+        .def_readwrite("spatialKeep", &Params::spatialKeep)
         .def("validate", [](const Params& p) { rgbdgmm::validate(p); },
              "ValueError naming the first parameter out of its range.")
         .def("__repr__", [](const Params& p) {
             return "Params(colour=" + py::repr(py::cast(p.colour)).cast<std::string>() +
                    ", depth=" + py::repr(py::cast(p.depth)).cast<std::string>() +
                    ", learningRate=" + number(p.learningRate) + ", augmentedDepthScale=" + number(p.augmentedDepthScale) +
-                   ", spatialWindow=" + std::to_string(p.spatialWindow) + ")";
+                   ", spatialWindow=" + std::to_string(p.spatialWindow) +
+                   ", spatialKeep=" + std::to_string(p.spatialKeep) + ")";
         });
 }
 

@@ -134,7 +134,7 @@ A refused call (TypeError, ValueError) leaves the model as it was.
         .def("setShadowValue", locked<S>(&S::setShadowValue), py::arg("value"))
         .def("getSpatialWindow", locked<S>(&S::getSpatialWindow))
         .def("setSpatialWindow", locked<S>(&S::setSpatialWindow), py::arg("window"),
-             "rgbdgmm's own: each mask pixel takes the majority of its window x window neighbourhood (odd, up to "
+             "rgbdgmm's own: each mask pixel takes the median of its window x window neighbourhood (odd, up to "
              "15; ValueError otherwise). 1, the default: off, cv2's masks.")
         .def("getShadowThreshold", locked<S>(&S::getShadowThreshold))
         .def("setShadowThreshold", locked<S>(&S::setShadowThreshold), py::arg("threshold"))

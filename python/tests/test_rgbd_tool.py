@@ -138,3 +138,33 @@ def test_registered_depth_equals_the_tools(tool, unregistered, tmp_path, backend
     registered.saveModel(tmp_path / "module.state")
     assert (tmp_path / "module.state").read_bytes() == (tmp_path / "tool.state").read_bytes(), \
         f"{backend}: the trained model differs from the tool's --dump-state"
+
+
+def test_spatial_stage_equals_the_tools(tool, scene, sbm_folder, tmp_path):
+    out = tmp_path / "masks"
+    tool("segment", "--quiet", "--input", sbm_folder, "--out", out, "--spatial", "7", "--spatial-keep", "4")
+    params = rgbdgmm.Params()
+    assert (params.spatialWindow, params.spatialKeep) == (0, 0), "0: the policy's defaults"
+    params.spatialWindow, params.spatialKeep = 7, 4
+    subtractor = rgbdgmm.createBackgroundSubtractorRGBD(params=params)
+    default = rgbdgmm.createBackgroundSubtractorRGBD()
+    differs = False
+    for i, frame in enumerate(scene):
+        mask = subtractor.apply(frame.colour, frame.depth)
+        expected = cv2.imread(str(out / f"bin{i:06d}.png"), cv2.IMREAD_UNCHANGED)
+        assert np.array_equal(mask, expected), f"frame {i} differs from the tool's --spatial 7 --spatial-keep 4"
+        differs |= not np.array_equal(mask, default.apply(frame.colour, frame.depth))
+    assert differs, "the window and rule given should change some mask"
+
+
+@pytest.mark.parametrize("window, keep", [(2, 0), (17, 0), (-1, 0), (5, 8), (5, -1)])
+def test_spatial_stage_refuses_bad_values(window, keep):
+    params = rgbdgmm.Params()
+    params.spatialWindow, params.spatialKeep = window, keep
+    with pytest.raises(ValueError, match="spatialWindow" if keep == 0 else "spatialKeep"):
+        params.validate()
+    mog2 = rgbdgmm.createBackgroundSubtractorMOG2()
+    if keep == 0:
+        with pytest.raises(ValueError, match="setSpatialWindow"):
+            mog2.setSpatialWindow(window)
+        assert mog2.getSpatialWindow() == 1, "a refused window leaves the setting"

@@ -7,8 +7,12 @@
 # scalar backend, per lane count and compiler), then for three built-in
 # scenes, every backend built, every modality, with and without a
 # calibration: a digest of the tool's dumped state and of its masks.
+# OPTIONS, if given, are added to every tool run (e.g. "--spatial 1": a
+# change of defaults compared with the old defaults' bytes).
+#   bash tests/digests/run.sh BUILD_DIR [OPTIONS]
 set -euo pipefail
-build=${1:?usage: run.sh BUILD_DIR}
+build=${1:?usage: run.sh BUILD_DIR [OPTIONS]}
+read -r -a options <<< "${2:-}"
 tool=$build/tools/rgbdgmm
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -29,7 +33,7 @@ for scene in ordinary challenging illumination; do
                 fi
                 out=$work/$scene-$backend-$modality-$calibration
                 if "$tool" segment --quiet --input "$work/scenes/$scene" --out "$out" --backend $backend \
-                    --modality $modality "${extra[@]}" --dump-state "$out.state" > "$out.log" 2>&1; then
+                    --modality $modality "${extra[@]}" "${options[@]}" --dump-state "$out.state" > "$out.log" 2>&1; then
                     echo "$scene $backend $modality $calibration: state $(digest < "$out.state")" \
                          "masks $(cat "$out"/bin*.png | digest)"
                 else

@@ -40,6 +40,7 @@ std::optional<IntRange> integer_range(const std::string& name)
     if (name == "history") return IntRange{1, INT_MAX};
     if (name == "shadowValue") return IntRange{1, 254};
     if (name == "spatialWindow") return IntRange{0, RGBDGMM_SPATIAL_MAX_WINDOW};
+    if (name == "spatialKeep") return IntRange{0, 7};
     return std::nullopt;
 }
 
@@ -101,7 +102,7 @@ rgbdgmm::Params read_params_file(const std::string& path)
     if (!problem.empty()) throw UsageError(in + " " + problem);
     // An empty file is a mistake more likely than a wish for the defaults.
     const std::string empty =
-        in + " is empty; expected a mapping of some of learningRate, augmentedDepthScale, spatialWindow, colour, depth "
+        in + " is empty; expected a mapping of some of learningRate, augmentedDepthScale, spatialWindow, spatialKeep, colour, depth "
              "(see 'rgbdgmm params')";
     std::error_code ec;
     const bool no_bytes = std::filesystem::file_size(path, ec) == 0 && !ec;
@@ -130,6 +131,7 @@ rgbdgmm::Params read_params_file(const std::string& path)
             if (name == "learningRate") p.learningRate = number(n, path, name);
             else if (name == "augmentedDepthScale") p.augmentedDepthScale = number(n, path, name);
             else if (name == "spatialWindow") p.spatialWindow = integer(n, path, name);
+            else if (name == "spatialKeep") p.spatialKeep = integer(n, path, name);
             else if (name == "colour" || name == "color") read_mixture(n, path, "colour", p.colour);
             else if (name == "depth") read_mixture(n, path, "depth", p.depth);
             else bad(path, "unknown key " + name + " (see 'rgbdgmm params')");
@@ -177,7 +179,10 @@ std::string params_yaml(const rgbdgmm::Params& p)
        << "learningRate: " << num(p.learningRate) << "\n"
        << "augmentedDepthScale: " << num(p.augmentedDepthScale) << "\n"
        << "# 0: the default (" << rgbdgmm::rgbd_spatial_window << " for --modality fused, else 1 = off)\n"
-       << "spatialWindow: " << p.spatialWindow << "\n";
+       << "spatialWindow: " << p.spatialWindow << "\n"
+       << "# 0: the default (" << rgbdgmm::rgbd_spatial_keep << " for --modality fused, else " << rgbdgmm::median_spatial_keep
+       << ", the median)\n"
+       << "spatialKeep: " << p.spatialKeep << "\n";
     mixture_yaml(os, "colour", p.colour);
     mixture_yaml(os, "depth", p.depth);
     return os.str();

@@ -40,7 +40,8 @@ struct SegmentOptions {
     int mosaic_every = 0;
     bool no_write = false, quiet = false;
     bool modality_given = false, fusion_given = false;
-    int spatial = 0;  ///< --spatial, 0 = not given (the parameters' spatialWindow)
+    int spatial = 0;       ///< --spatial, 0 = not given (the parameters' spatialWindow)
+    int spatial_keep = 0;  ///< --spatial-keep, 0 = not given (the parameters' spatialKeep)
     std::string ground_truth = "auto";
 };
 
@@ -50,7 +51,7 @@ SegmentOptions parse(int argc, char** argv)
                  {{"input", true}, {"out", true}, {"backend", true}, {"modality", true}, {"mixtures", true},
                   {"fusion", true}, {"calibration", true}, {"params", true}, {"frames", true}, {"dump-state", true},
                   {"no-write", false}, {"quiet", false}, {"mosaics", true}, {"video", true}, {"threads", true}, {"ground-truth", true},
-                  {"spatial", true}});
+                  {"spatial", true}, {"spatial-keep", true}});
     SegmentOptions o;
     o.input = a.required("input");
     o.out = a.required("out");
@@ -79,6 +80,7 @@ SegmentOptions parse(int argc, char** argv)
         if (o.spatial % 2 == 0)
             throw UsageError("segment: --spatial " + std::to_string(o.spatial) + ": expected an odd window size (1 = off)");
     }
+    o.spatial_keep = a.integer("spatial-keep", 0, 1, 7);
     o.max_frames = a.integer("frames", 0, 1, 1 << 30);
     o.calibration = a.str("calibration");
     o.params_file = a.str("params");
@@ -168,6 +170,7 @@ int run_segment(int argc, char** argv)
     SegmentOptions o = parse(argc, argv);
     if (!o.params_file.empty()) o.spec.params = read_params_file(o.params_file);
     if (o.spatial != 0) o.spec.params.spatialWindow = o.spatial;
+    if (o.spatial_keep != 0) o.spec.params.spatialKeep = o.spatial_keep;
 
     std::error_code ec;
     if (!fs::exists(o.input, ec)) throw UsageError("segment: --input " + o.input.string() + ": no such file or folder");

@@ -324,7 +324,8 @@ public:
     bool getDetectShadows() const override { return colour().detectShadows; }
     void setDetectShadows(bool detectShadows) override { colour().detectShadows = detectShadows; }
     /// rgbdgmm's own, not MOG2's: the spatial-coherence stage's window
-    /// (Params::spatialWindow). 1, the default: off, MOG2's masks.
+    /// (Params::spatialWindow), voting by the median (spatialKeep 4). 1, the
+    /// default: off, MOG2's masks.
     int getSpatialWindow() const { return spatial_window(core_.params_, false); }
     void setSpatialWindow(int window)
     {
