@@ -213,9 +213,9 @@ float frame_share(State& s, Result& out, FusionDepth from, int y0, int y1)
     return 0.0f;
 }
 
-/// The per-pixel answer: what the spatial stage (when it runs) reads.
-/// A fusion's is its own plane, `decided`, as the stage writes fused_mask; a
-/// policy with one mask has that mask.
+/// The per-pixel answer, which the spatial stage (when a frame runs it) reads
+/// while it writes fused_mask: a fusion's goes to a plane of its own here; a
+/// policy with one mask answers with that mask.
 template <class P>
 class Answer {
 public:
@@ -265,7 +265,8 @@ void output_rows(State& s, const FrameInputs& in, Result& out, FusionDepth from,
 
 /// The spatial stage on rows [y0, y1) of the image of rows [top, bottom)
 /// (a stream's), from the answer into fused_mask, with fp's window and rule.
-/// Reads the answer's rows up to the window's radius beyond the band: every row of the image must be decided first.
+/// It reads the answer up to the window's radius beyond the band, so every
+/// row of the image must be answered first.
 template <class P>
 void spatial_rows(const Answer<P>& answer, Result& out, const FrameParams& fp, int top, int bottom, int y0, int y1)
 {
