@@ -104,8 +104,10 @@ TEST_CASE("user rule: the scene tells it apart from List 1 and from the masks' p
 {
     using P = RuleWithDepth16<Rule>;
     Scene scene(37, 19);
-    Runner<P, ScalarBackend> run(37, 19);
-    Runner<RuleWithDepth16<Hysteresis<3>>, ScalarBackend> list1(37, 19);
+    Params per_pixel;  // the rules' own answers: the spatial stage off
+    per_pixel.spatialWindow = 1;
+    Runner<P, ScalarBackend> run(37, 19, {}, per_pixel);
+    Runner<RuleWithDepth16<Hysteresis<3>>, ScalarBackend> list1(37, 19, {}, per_pixel);
     long foreground = 0, unlike_list1 = 0, held_back = 0;
     for (int n = 0; n < 300; ++n) {
         scene.render(n);

@@ -202,7 +202,7 @@ TEST_CASE("params and calibration files: an empty file is refused as empty, not 
         CHECK_FALSE(contains(e, "Assertion"));
         e = params_error(text);
         CHECK(contains(e, "is empty"));
-        CHECK(contains(e, "learningRate, augmentedDepthScale, colour, depth"));
+        CHECK(contains(e, "learningRate, augmentedDepthScale, spatialWindow, spatialKeep, colour, depth"));
         CHECK_FALSE(contains(e, "Assertion"));
     }
     for (const char* ext : {".json", ".xml"}) {

@@ -111,7 +111,9 @@ TEST_CASE("float metres and 16-bit millimetres give the same depth model")
 TEST_CASE("a pixel with no depth reading keeps its depth model, is not depth foreground, and fuses as colour")
 {
     using P = Policy<Mixtures<3>, ColourBgr8, Depth16>;
-    Segmenter<P, ScalarBackend> seg(W, H, no_shadows());
+    Params per_pixel = no_shadows();
+    per_pixel.spatialWindow = 1;  // the fusion of one pixel, which the spatial stage would vote away
+    Segmenter<P, ScalarBackend> seg(W, H, per_pixel);
     Scene s;
     for (int t = 0; t < 30; ++t) {
         s.frame(t);

@@ -306,7 +306,7 @@ TEST_CASE("tool: --spatial and --spatial-keep, and their params keys; the fused 
     CHECK(masks("rgb", "--modality rgb") != masks("rgb_on", "--modality rgb --spatial 5"));
 
     const std::string seg = "segment --input '" + in.string() + "' --out '" + (scratch() / "err").string() + "' ";
-    for (const std::string& bad : {"--spatial 4", "--spatial 17", "--spatial-keep 0", "--spatial-keep 8"}) {
+    for (const std::string bad : {"--spatial 4", "--spatial 17", "--spatial-keep 0", "--spatial-keep 8"}) {
         const Run r = tool(seg + bad);
         INFO(bad << ": " << r.err);
         CHECK(r.status == 2);

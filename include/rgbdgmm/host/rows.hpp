@@ -219,12 +219,14 @@ float frame_share(State& s, Result& out, FusionDepth from, int y0, int y1)
 template <class P>
 class Answer {
 public:
-    /// Sized for `out`, with the stage or without it.
-    void prepare(const Result& out, bool spatial)
+    /// Sized for `out`, with the stage (run in `bands` bands at once) or
+    /// without it; the buffers are kept from frame to frame.
+    void prepare(const Result& out, bool spatial, int bands)
     {
         spatial_ = spatial;
-        if constexpr (P::fuses)
-            if (spatial) decided_.resize(out.fused_mask.data.size());
+        if (!spatial) return;
+        if constexpr (P::fuses) decided_.resize(out.fused_mask.data.size());
+        columns_.resize(static_cast<std::size_t>(bands) * static_cast<std::size_t>(out.fused_mask.width));
     }
     bool spatial() const { return spatial_; }
     /// Where fusion writes: fused_mask itself unless the stage follows.
@@ -234,10 +236,13 @@ public:
         if constexpr (P::fuses) return decided_.data();
         return (P::has_colour ? out.colour_mask : out.depth_mask).data.data();
     }
+    /// Band b's scratch of the stage's column counts, `width` entries.
+    std::uint16_t* columns(int b, int width) { return columns_.data() + static_cast<std::size_t>(b) * width; }
 
 private:
     bool spatial_ = false;
     std::vector<std::uint8_t> decided_;
+    std::vector<std::uint16_t> columns_;
 };
 
 /// The per-pixel answer of rows [y0, y1): fusion with the frame's share (from
@@ -264,16 +269,15 @@ void output_rows(State& s, const FrameInputs& in, Result& out, FusionDepth from,
 }
 
 /// The spatial stage on rows [y0, y1) of the image of rows [top, bottom)
-/// (a stream's), from the answer into fused_mask, with fp's window and rule.
-/// It reads the answer up to the window's radius beyond the band, so every
-/// row of the image must be answered first.
+/// (a stream's), from the answer into fused_mask, with fp's window and rule,
+/// as band `band` of those prepared. It reads the answer up to the window's
+/// radius beyond the band, so every row of the image must be answered first.
 template <class P>
-void spatial_rows(const Answer<P>& answer, Result& out, const FrameParams& fp, int top, int bottom, int y0, int y1)
+void spatial_rows(Answer<P>& answer, Result& out, const FrameParams& fp, int top, int bottom, int y0, int y1, int band)
 {
     const int width = out.fused_mask.width;
-    std::vector<std::uint16_t> column(static_cast<std::size_t>(width));
     rgbdgmm_spatial_rows(answer.plane(out), out.fused_mask.data.data(), width, top, bottom, y0, y1, fp.spatial_radius,
-                         fp.spatial_keep, column.data());
+                         fp.spatial_keep, answer.columns(band, width));
 }
 
 /// The mixture stages on rows [y0, y1), for inputs whose colour and depth

@@ -55,13 +55,13 @@ struct ScalarBackend {
         void output(const FrameInputs& in, const FrameParams& fp, Result& out, host::FusionDepth from)
         {
             const int rows = height_ / streams_;
-            answer_.prepare(out, fp.spatial_radius > 0);
+            answer_.prepare(out, fp.spatial_radius > 0, 1);
             for (int y0 = 0; y0 < height_; y0 += rows)
                 host::output_rows<P>(state_, in, out, from, host::frame_share<P>(state_, out, from, y0, y0 + rows), answer_,
                                      y0, y0 + rows);
             if (answer_.spatial())
                 for (int y0 = 0; y0 < height_; y0 += rows)
-                    host::spatial_rows<P>(answer_, out, fp, y0, y0 + rows, y0, y0 + rows);
+                    host::spatial_rows<P>(answer_, out, fp, y0, y0 + rows, y0, y0 + rows, 0);
         }
 
         State state_;

@@ -286,11 +286,11 @@ struct ThreadedBackend {
         /// reads its neighbours' rows).
         void fuse(const FrameInputs& in, const FrameParams& fp, Result& out, host::FusionDepth from)
         {
-            answer_.prepare(out, fp.spatial_radius > 0);
+            answer_.prepare(out, fp.spatial_radius > 0, streams_ * bands_per_stream());
             if constexpr (P::counts_frame) {
                 for (std::atomic<unsigned>& c : counts_) c.store(0);
                 const rgbdgmm_fusion_planes planes = host::fusion_planes(state_, out, from);
-                on_stream_bands([&](int s, int y0, int y1) {
+                on_stream_bands([&](int s, int y0, int y1, int) {
                     const host::FusionCounts c = host::fusion_counts(planes, width_, y0, y1);
                     counts_[2 * static_cast<std::size_t>(s)] += c.colour_only;
                     counts_[2 * static_cast<std::size_t>(s) + 1] += c.readings;
@@ -298,27 +298,30 @@ struct ThreadedBackend {
                 for (std::size_t s = 0; s < shares_.size(); ++s)
                     shares_[s] = rgbdgmm_fusion_share(counts_[2 * s].load(), counts_[2 * s + 1].load());
             }
-            on_stream_bands([&](int s, int y0, int y1) {
+            on_stream_bands([&](int s, int y0, int y1, int) {
                 host::output_rows<P>(state_, in, out, from, shares_[static_cast<std::size_t>(s)], answer_, y0, y1);
             });
             if (answer_.spatial()) {
                 const int rows = height_ / streams_;
-                on_stream_bands([&](int s, int y0, int y1) {
-                    host::spatial_rows<P>(answer_, out, fp, s * rows, (s + 1) * rows, y0, y1);
+                on_stream_bands([&](int s, int y0, int y1, int band) {
+                    host::spatial_rows<P>(answer_, out, fp, s * rows, (s + 1) * rows, y0, y1, band);
                 });
             }
         }
-        /// Runs f(stream, y0, y1) on bands of the colour grid that each lie
-        /// within one stream's rows, all threads, and joins.
+        /// Bands per stream of on_stream_bands.
+        int bands_per_stream() const { return std::max(1, std::min(height_ / streams_, band_count(height_) / streams_)); }
+        /// Runs f(stream, y0, y1, band) on bands of the colour grid that each
+        /// lie within one stream's rows (band: 0 .. streams * bands_per_stream
+        /// - 1), all threads, and joins.
         template <class F>
         void on_stream_bands(const F& f)
         {
             const int rows = height_ / streams_;
-            const int per_stream = std::max(1, std::min(rows, band_count(height_) / streams_));
+            const int per_stream = bands_per_stream();
             pool_.run(streams_ * per_stream, [&](int b) {
                 const int s = b / per_stream;
                 const int k = b % per_stream;
-                f(s, s * rows + cut(rows, per_stream, k), s * rows + cut(rows, per_stream, k + 1));
+                f(s, s * rows + cut(rows, per_stream, k), s * rows + cut(rows, per_stream, k + 1), b);
             });
         }
         static int resolve_threads(int requested)
