@@ -32,7 +32,7 @@ endfunction()
 
 rgbdgmm_add_test(mixture test_mixture.cpp)
 rgbdgmm_add_test(fusion test_fusion.cpp)
-rgbdgmm_add_test(spatial test_spatial.cpp)
+rgbdgmm_add_test(spatial test_spatial.cpp LIBS rgbdgmm::backends)
 rgbdgmm_add_test(segmenter test_segmenter.cpp)
 rgbdgmm_add_test(segmenter_registration test_segmenter_registration.cpp)
 rgbdgmm_add_test(opencv_agreement test_opencv_agreement.cpp LIBS opencv)

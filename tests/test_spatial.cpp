@@ -2,8 +2,9 @@
 // the box count against a direct count of every window (and the rule: keep
 // foreground above an eighth of the window, make it above a half), bands cut at every
 // row, the stream edges, k = 1, constant frames, and the stage through the
-// front end (its defaults and its refusals). The backends' byte equality
-// with it on is in the cross-checks (backend_cases.hpp's adversarial frames).
+// front end (its defaults and its refusals), constant frames on every
+// backend. The backends' byte equality with it on is in the cross-checks
+// (backend_cases.hpp's adversarial frames, every window and rule).
 #include <doctest/doctest.h>
 
 #include <cstring>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "cross_check.hpp"
+#include "rgbdgmm/backends/all.hpp"
 
 namespace {
 
@@ -254,4 +256,36 @@ TEST_CASE("a colour policy with the stage switched on votes by the median rule u
         CHECK(median[n] == direct_vote(plain[n], 48, 0, 36, 2, median_spatial_keep));
         CHECK(lenient[n] == direct_vote(plain[n], 48, 0, 36, 2, 1));
     }
+}
+
+TEST_CASE("every backend: all-background and all-foreground frames stay so through every window and rule")
+{
+    const int w = 40, h = 30;
+    const std::size_t n = static_cast<std::size_t>(w) * h;
+    const std::vector<std::uint8_t> dark(n * 3, 20), bright(n * 3, 235);
+    const std::vector<std::uint16_t> far(n, 2000), near(n, 1000);
+    const auto dark_view = ImageView::bgr8(dark.data(), w, h), bright_view = ImageView::bgr8(bright.data(), w, h);
+    const auto far_view = ImageView::depth16(far.data(), w, h), near_view = ImageView::depth16(near.data(), w, h);
+    for_each_backend<BuiltBackends>([&](auto tag) {
+        using Backend = typename decltype(tag)::type;
+        for (int window : {3, 5, 15})
+            for (int keep : {1, 4, 7}) {
+                CAPTURE(Backend::name);
+                CAPTURE(window);
+                CAPTURE(keep);
+                Params p = with_window(window);
+                p.spatialKeep = keep;
+                Segmenter<ColourPolicy, Backend> colour(w, h, p);
+                Segmenter<RgbdPolicy, Backend> rgbd(w, h, p);
+                for (int f = 0; f < 10; ++f) {
+                    const Mask& c = colour.apply(dark_view).fused_mask.data;
+                    const Mask& d = rgbd.apply(dark_view, far_view).fused_mask.data;
+                    if (f < 2) continue;  // the models' first frames
+                    CHECK(c == Mask(n, 0));
+                    CHECK(d == Mask(n, 0));
+                }
+                CHECK(colour.apply(bright_view).fused_mask.data == Mask(n, 255));
+                CHECK(rgbd.apply(bright_view, near_view).fused_mask.data == Mask(n, 255));
+            }
+    });
 }
