@@ -304,6 +304,15 @@ TEST_CASE("tool: --spatial and --spatial-keep, and their params keys; the fused 
     CHECK(masks("keys", "--params '" + keys.string() + "'") != masks("default", ""));
     CHECK(masks("rgb", "--modality rgb") == masks("rgb_off", "--modality rgb --spatial 1"));
     CHECK(masks("rgb", "--modality rgb") != masks("rgb_on", "--modality rgb --spatial 5"));
+    // timing.json records the stage as run.
+    auto timing = [&](const std::string& name) {
+        cv::FileStorage t = json(scratch() / ("spatial_" + name) / "timing.json");
+        return std::make_pair(static_cast<int>(t["spatial_window"]), static_cast<int>(t["spatial_keep"]));
+    };
+    CHECK(timing("default") == std::make_pair(5, 1));
+    CHECK(timing("keys") == std::make_pair(7, 4));
+    CHECK(timing("rgb").first == 1);
+    CHECK(timing("rgb_on") == std::make_pair(5, 4));
 
     const std::string seg = "segment --input '" + in.string() + "' --out '" + (scratch() / "err").string() + "' ";
     for (const std::string bad : {"--spatial 4", "--spatial 17", "--spatial-keep 0", "--spatial-keep 8"}) {

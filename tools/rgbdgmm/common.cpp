@@ -97,6 +97,8 @@ void write_timing(const fs::path& path, const Timing& t)
     s += "  \"modality\": " + json_string(t.modality) + ",\n";
     s += "  \"fusion\": " + json_string(t.fusion) + ",\n";
     s += "  \"mixtures\": " + std::to_string(t.mixtures) + ",\n";
+    s += "  \"spatial_window\": " + std::to_string(t.spatial_window) + ",\n";
+    s += "  \"spatial_keep\": " + std::to_string(t.spatial_keep) + ",\n";
     s += "  \"width\": " + std::to_string(t.width) + ",\n";
     s += "  \"height\": " + std::to_string(t.height) + ",\n";
     s += "  \"frames\": " + std::to_string(t.frames) + ",\n";

@@ -62,12 +62,14 @@ rgbdgmm::eval::GroundTruthRule ground_truth_rule(const std::string& option, rgbd
 struct Timing {
     std::string backend, modality, fusion;
     int mixtures = 0, width = 0, height = 0, frames = 0;
+    int spatial_window = 1, spatial_keep = 0;  ///< the spatial stage as run (window 1: off)
     double seconds = 0.0;
     double fps() const { return seconds > 0.0 ? frames / seconds : 0.0; }
 };
 
-/// timing.json: {"backend", "modality", "fusion", "mixtures", "width",
-/// "height", "frames", "seconds", "fps"} (seconds: segmentation only).
+/// timing.json: {"backend", "modality", "fusion", "mixtures",
+/// "spatial_window", "spatial_keep", "width", "height", "frames", "seconds",
+/// "fps"} (seconds: segmentation only).
 void write_timing(const fs::path& path, const Timing& t);
 
 }  // namespace rgbdgmm_tool

@@ -135,7 +135,8 @@ const char* segment_help()
            "  --quiet          no progress bar, no summary\n"
            "\n"
            "Always writes DIR/timing.json, after the masks and metrics: {\"backend\", \"modality\",\n"
-           "\"fusion\", \"mixtures\", \"width\", \"height\", \"frames\", \"seconds\", \"fps\"}, seconds =\n"
+           "\"fusion\", \"mixtures\", \"spatial_window\", \"spatial_keep\" (the spatial stage as run;\n"
+           "window 1: off), \"width\", \"height\", \"frames\", \"seconds\", \"fps\"}, seconds =\n"
            "segmentation only (no I/O).\n"
            "With ground truth also DIR/metrics.json, DIR/metrics.csv (see 'rgbdgmm help evaluate')\n"
            "and DIR/f1.png (per-frame F1; in fused mode of RGB, D and RGB&D).\n";

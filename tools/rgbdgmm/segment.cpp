@@ -295,6 +295,8 @@ int run_segment(int argc, char** argv)
     t.modality = to_string(o.spec.modality);
     t.fusion = fused ? o.spec.fusion : "";
     t.mixtures = o.spec.mixtures;
+    t.spatial_window = rgbdgmm::spatial_window(o.spec.params, fused);
+    t.spatial_keep = rgbdgmm::spatial_keep(o.spec.params, fused);
     t.width = o.spec.width;
     t.height = o.spec.height;
     t.frames = frames;
