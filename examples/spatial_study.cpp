@@ -29,8 +29,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
-#include <memory>
 #include <cstdio>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <string>
