@@ -330,7 +330,8 @@ struct OpenCLBackend {
 
         /// Whether the frame in `s` downloads plane k: the registered planes
         /// only for a registered frame, the float planes only with
-        /// Outputs::all.
+        /// Outputs::all, fused_mask where fusion or the spatial stage wrote it
+        /// (else receive() copies the one mask).
         bool downloads(const Slot& s, int k) const
         {
             if (!keeps(k, s.registered)) return false;
