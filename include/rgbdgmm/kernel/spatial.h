@@ -35,8 +35,7 @@ RGBDGMM_INLINE rgbdgmm_u8 rgbdgmm_spatial_vote(int count, int area, int keep, rg
 
 /* Rows [y0, y1) of `dst` from `src` (planes of rows `width` pixels long, src
  * and dst apart), for windows of radius r (k = 2 r + 1) and the rule `keep`
- * within the image of
- * rows [top, bottom). The count is a box sum, so its cost does not grow with
+ * within the image of rows [top, bottom). The count is a box sum, so its cost does not grow with
  * k: `column` (width entries of scratch) holds each column's foreground
  * count over the window's rows, moved down one row at a time, and a running
  * sum moves the window along the row. Reads src rows y0 - r .. y1 - 1 + r
