@@ -35,11 +35,11 @@ RGBDGMM_INLINE rgbdgmm_u8 rgbdgmm_spatial_vote(int count, int area, int keep, rg
 
 /* Rows [y0, y1) of `dst` from `src` (planes of rows `width` pixels long, src
  * and dst apart), for windows of radius r (k = 2 r + 1) and the rule `keep`
- * within the image of rows [top, bottom). The count is a box sum, so its cost does not grow with
- * k: `column` (width entries of scratch) holds each column's foreground
- * count over the window's rows, moved down one row at a time, and a running
- * sum moves the window along the row. Reads src rows y0 - r .. y1 - 1 + r
- * (clipped), the halo a band needs. */
+ * within the image of rows [top, bottom). The count is a box sum, so its
+ * cost does not grow with k: `column` (width entries of scratch) holds each
+ * column's foreground count over the window's rows, moved down one row at a
+ * time, and a running sum moves the window along the row. Reads src rows
+ * y0 - r .. y1 - 1 + r (clipped), the halo a band needs. */
 RGBDGMM_INLINE void rgbdgmm_spatial_rows(RGBDGMM_GLOBAL const rgbdgmm_u8* src, RGBDGMM_GLOBAL rgbdgmm_u8* dst, int width,
                                          int top, int bottom, int y0, int y1, int r, int keep,
                                          RGBDGMM_GLOBAL rgbdgmm_u16* column)
