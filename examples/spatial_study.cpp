@@ -186,17 +186,9 @@ std::vector<double> run_wallflower(const std::string& dir)
     }
     const cv::Mat gt = cv::imread(dir + "/gt/hand_segmented_00247.BMP", cv::IMREAD_GRAYSCALE);
     if (gt.cols != w || gt.rows != h) throw std::runtime_error("cannot read " + dir + "/gt/hand_segmented_00247.BMP");
-    auto f1 = [&](const Mask& m) {
-        rgbdgmm::eval::Counts c;
-        for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x) {
-                const bool truth = gt.at<std::uint8_t>(y, x) > 127, said = m[static_cast<std::size_t>(y) * w + x] > 127;
-                c.tp += truth && said;
-                c.fp += !truth && said;
-                c.fn += truth && !said;
-            }
-        return f1_of(c);
-    };
+    rgbdgmm::eval::EvalOptions binary;
+    binary.ground_truth = rgbdgmm::eval::GroundTruthRule::binary;  // 255 / 0, its stray greys > 127 foreground
+    auto f1 = [&](const Mask& m) { return f1_of(rgbdgmm::eval::count_frame(m.data(), gt.data, w, h, nullptr, binary)); };
     std::vector<double> out{f1(mask)};
     for (int k = 0; k < window_count; ++k) out.push_back(f1(median(mask, w, h, windows[k])));
     for (int rule = 0; rule < keep_count; ++rule)
